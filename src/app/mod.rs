@@ -1,0 +1,5 @@
+//! The commands of the CLI, as library functions (`main.rs` only parses arguments).
+
+pub mod check;
+pub mod run;
+pub mod scene_diff;

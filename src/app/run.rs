@@ -1,0 +1,647 @@
+//! `granlift run`: step a scene to its duration, writing the outputs at their cadences,
+//! checkpoints at a wall-clock cadence, at SIGINT and at the end.
+
+use crate::output::atomic::write_atomic;
+use crate::output::checkpoint::{self, CheckpointMeta, scene_hash};
+use crate::output::csv::CsvStream;
+use crate::output::progress::Progress;
+use crate::output::summary::{Summary, TetherSummary};
+use crate::probe::slab::{SlabAccumulator, SlabRow, surface_and_bulk};
+use crate::scene::schema::Scene;
+use crate::scene::to_ron;
+use crate::sim::Sim;
+use crate::systems::watchdog;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+
+/// How to run.
+#[derive(Debug, Clone)]
+pub struct RunOptions {
+    pub out: PathBuf,
+    /// Override of `time.duration` [s].
+    pub duration: Option<f64>,
+    pub threads: usize,
+    pub quiet: bool,
+    /// Continue from the checkpoint in `out`.
+    pub resume: bool,
+    /// Stop (as if interrupted, with a checkpoint) after this many steps of this session;
+    /// for tests of the resume path.
+    pub stop_after_steps: Option<u64>,
+}
+
+/// Why a run ended without finishing.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    #[error("{0}")]
+    Build(#[from] crate::world::BuildError),
+    #[error("{0}")]
+    Io(String),
+    #[error("{0}")]
+    Checkpoint(#[from] checkpoint::CheckpointError),
+    #[error("the run was stopped by the watchdog: {0}\nThe last good checkpoint is kept in {1}.")]
+    Watchdog(watchdog::Diagnosis, String),
+    #[error("{0}")]
+    Refused(String),
+    #[error(
+        "interrupted at step {step} (t = {t:.4} s); a checkpoint is in {dir}.\nResume with: granlift run {scene} --resume --out {dir}"
+    )]
+    Interrupted {
+        step: u64,
+        t: f64,
+        dir: String,
+        scene: String,
+    },
+}
+
+fn io<E: std::fmt::Display>(what: &str) -> impl FnOnce(E) -> RunError + '_ {
+    move |e| RunError::Io(format!("{what}: {e}"))
+}
+
+/// Accumulators that a checkpoint must carry so that a resumed run reports the same figures.
+#[derive(Debug, Clone, Default, Serialize, Deserialize, PartialEq)]
+pub struct Observers {
+    pub slab: Option<SlabAccumulator>,
+    pub settled: Option<(f64, f64)>,
+    pub max_overlap: f64,
+    /// Σ F_s,y and count over the averaging window.
+    pub spring_sum: f64,
+    pub spring_n: u64,
+    pub spring_t: [f64; 2],
+    /// Wall time of earlier sessions [s].
+    pub wall_before: f64,
+}
+
+/// Every default of a scene written out, so `scene.ron` is the scene as run.
+pub fn fill_defaults(scene: &Scene, sim_model: &crate::scene::Model) -> Scene {
+    let mut s = scene.clone();
+    s.neighbour.skin = Some(sim_model.skin);
+    let half = 0.5 * s.time.duration;
+    if s.output.profiles.bin.is_none() {
+        s.output.profiles.bin = Some(0.5 * sim_model.d_ref);
+    }
+    if s.output.profiles.start.is_none() {
+        s.output.profiles.start = Some(half);
+    }
+    if let Some(p) = s.probes.profiles.as_mut() {
+        p.w.get_or_insert(sim_model.d_ref);
+        p.dy.get_or_insert(0.5 * sim_model.d_ref);
+        p.start.get_or_insert(half);
+    }
+    if let Some(p) = s.probes.point.as_mut() {
+        p.start.get_or_insert(half);
+    }
+    if let Some(p) = s.probes.w_study.as_mut() {
+        p.start.get_or_insert(half);
+    }
+    if let Some(i) = s.intruder.as_mut() {
+        i.x.get_or_insert(0.5 * s.domain.lx);
+        i.z.get_or_insert(0.5 * s.domain.lz);
+    }
+    s
+}
+
+struct Streams {
+    thermo: CsvStream,
+    tether: Option<CsvStream>,
+}
+
+impl Streams {
+    fn lengths(&mut self) -> std::io::Result<BTreeMap<String, u64>> {
+        let mut m = BTreeMap::new();
+        m.insert("thermo.csv".into(), self.thermo.sync()?);
+        if let Some(t) = self.tether.as_mut() {
+            m.insert("tether.csv".into(), t.sync()?);
+        }
+        Ok(m)
+    }
+}
+
+fn thermo_columns() -> [&'static str; 6] {
+    [
+        "step",
+        "t_s",
+        "kinetic_energy_j",
+        "mean_ux_m_s",
+        "contacts",
+        "max_overlap_over_d",
+    ]
+}
+
+fn header_comments(scene: &Scene, sim: &Sim, what: &str, columns: &[(&str, &str)]) -> Vec<String> {
+    let mut c = vec![
+        format!("granlift {} {what}", env!("CARGO_PKG_VERSION")),
+        format!(
+            "scene {} seed {} dt {:e} s theta {} deg",
+            scene.name, scene.seed, sim.model.dt, scene.gravity.theta_deg
+        ),
+    ];
+    for (k, v) in columns {
+        c.push(format!("{k}: {v}"));
+    }
+    c
+}
+
+fn thermo_row(sim: &Sim) -> Vec<String> {
+    let st = &sim.state;
+    let ke = st.kinetic_energy(&sim.model);
+    let ux = st.v.iter().map(|v| v.x).sum::<f64>() / st.n().max(1) as f64;
+    let (ov, _) = sim.forces.max_overlap();
+    vec![
+        st.step.to_string(),
+        format!("{:.10e}", sim.time()),
+        format!("{ke:e}"),
+        format!("{ux:e}"),
+        sim.forces.contacts().to_string(),
+        format!("{ov:e}"),
+    ]
+}
+
+/// Write `profiles.csv` (atomically).
+pub fn write_profiles(
+    dir: &Path,
+    scene: &Scene,
+    sim: &Sim,
+    slab: &SlabAccumulator,
+) -> std::io::Result<()> {
+    let rows = slab.rows(sim.model.lx * sim.model.lz);
+    let mut s = String::new();
+    s += &format!("# granlift {} slab profiles\n", env!("CARGO_PKG_VERSION"));
+    s += &format!(
+        "# scene {} seed {} theta {} deg\n",
+        scene.name, scene.seed, scene.gravity.theta_deg
+    );
+    s += &format!(
+        "# slab width {} m, {} samples every {} steps, window t = {:.4} .. {:.4} s\n",
+        slab.bin, slab.samples, scene.output.profiles.every, slab.t_first, slab.t_last
+    );
+    s += "# y_m: slab centre; phi: solid fraction (exact sphere-slab volumes); ux_m_s: volume-weighted mean u_x;\n";
+    s += "# weight_above_pa: weight of the material above y per unit area, |g_y| sum(m above)/(lx lz)\n";
+    s += "y_m,phi,ux_m_s,weight_above_pa\n";
+    for r in &rows {
+        s += &format!(
+            "{:.6e},{:.6e},{:.6e},{:.6e}\n",
+            r.y, r.phi, r.ux, r.weight_above
+        );
+    }
+    write_atomic(&dir.join("profiles.csv"), s.as_bytes())
+}
+
+/// The instantaneous slab profile of the current state.
+fn instant_profile(sim: &Sim, floor: f64, bin: f64) -> Vec<SlabRow> {
+    let mut acc = SlabAccumulator::for_state(bin, &sim.state, floor);
+    acc.sample(
+        &sim.state,
+        &sim.model,
+        sim.time(),
+        sim.model.gravity_at(sim.state.step).y,
+    );
+    acc.rows(sim.model.lx * sim.model.lz)
+}
+
+struct Runner<'a> {
+    scene: Scene,
+    scene_path: &'a Path,
+    opts: &'a RunOptions,
+    sim: Sim,
+    obs: Observers,
+    streams: Streams,
+    floor: f64,
+    bin: f64,
+    profile_start: u64,
+    interrupt: Arc<AtomicBool>,
+}
+
+impl Runner<'_> {
+    fn checkpoint(&mut self, wall_session: f64) -> Result<(), RunError> {
+        let streams = self.streams.lengths().map_err(io("syncing outputs"))?;
+        let history = self.sim.lists.export_history(&self.sim.state);
+        let c = self.sim.lists.criterion_state();
+        let mut obs = self.obs.clone();
+        obs.wall_before += wall_session;
+        let meta = CheckpointMeta {
+            version: checkpoint::VERSION,
+            scene_hash: scene_hash(&self.scene),
+            step: self.sim.state.step,
+            n: self.sim.state.n(),
+            n_small: self.sim.state.n_small,
+            n_glued: self.sim.state.glued.len(),
+            n_history: history.len(),
+            rebuilds: self.sim.lists.rebuilds,
+            last_build_step: self.sim.lists.last_build_step,
+            common: [c.x, c.y, c.z],
+            spring_force: self.sim.spring_force,
+            streams,
+            observers: serde_json::to_value(&obs).unwrap_or_default(),
+            wall_s: obs.wall_before,
+        };
+        let bytes = checkpoint::encode(&meta, &self.sim.state, &history);
+        write_atomic(&self.opts.out.join("checkpoint.bin"), &bytes)
+            .map_err(io("writing checkpoint"))?;
+        if let Some(slab) = &self.obs.slab {
+            write_profiles(&self.opts.out, &self.scene, &self.sim, slab)
+                .map_err(io("writing profiles.csv"))?;
+        }
+        Ok(())
+    }
+
+    fn observe(&mut self, diag: bool) -> Result<(), RunError> {
+        let step = self.sim.state.step;
+        let sc = &self.scene;
+        if diag {
+            let (ov, _) = self.sim.forces.max_overlap();
+            self.obs.max_overlap = self.obs.max_overlap.max(ov);
+        }
+        if step % sc.output.thermo_every == 0 {
+            let row = thermo_row(&self.sim);
+            self.streams
+                .thermo
+                .row(&row)
+                .map_err(io("writing thermo.csv"))?;
+        }
+        if let Some(t) = self.streams.tether.as_mut()
+            && step % sc.output.tether_every == 0
+            && let Some(s) = self.sim.intruder_slot()
+        {
+            let y = self.sim.state.x[s].y;
+            t.row(&[
+                format!("{:e}", self.sim.time()),
+                format!("{y:e}"),
+                format!("{:e}", self.sim.spring_force),
+            ])
+            .map_err(io("writing tether.csv"))?;
+        }
+        if step >= self.profile_start {
+            if self.sim.tethers.first().is_some() {
+                if self.obs.spring_n == 0 {
+                    self.obs.spring_t[0] = self.sim.time();
+                }
+                self.obs.spring_sum += self.sim.spring_force;
+                self.obs.spring_n += 1;
+                self.obs.spring_t[1] = self.sim.time();
+            }
+            if step % sc.output.profiles.every == 0 {
+                let gy = self.sim.model.gravity_at(step).y;
+                if self.obs.slab.is_none() {
+                    self.obs.slab = Some(SlabAccumulator::for_state(
+                        self.bin,
+                        &self.sim.state,
+                        self.floor,
+                    ));
+                }
+                let t = self.sim.time();
+                if let Some(s) = self.obs.slab.as_mut() {
+                    s.sample(&self.sim.state, &self.sim.model, t, gy);
+                }
+            }
+        }
+        let settle = self.sim.model.settle_steps;
+        if settle > 0 && step == settle {
+            let rows = instant_profile(&self.sim, self.floor, self.bin);
+            self.obs.settled = surface_and_bulk(
+                &rows,
+                base_floor(&self.scene, &self.sim),
+                self.sim.model.d_ref,
+            );
+        }
+        Ok(())
+    }
+
+    fn summary(&self, session_wall: f64, session_steps: u64) -> Summary {
+        let sim = &self.sim;
+        let st = &sim.state;
+        let n = st.n();
+        let prof = self
+            .obs
+            .slab
+            .as_ref()
+            .map(|s| s.rows(sim.model.lx * sim.model.lz));
+        let hb = prof
+            .as_ref()
+            .and_then(|r| surface_and_bulk(r, base_floor(&self.scene, sim), sim.model.d_ref));
+        let mut timing = BTreeMap::new();
+        for (k, v) in sim.timers.pairs(session_wall) {
+            timing.insert(k, v);
+        }
+        let tether = sim.tethers.first().map(|t| {
+            let sp = &sim.model.species[sim.model.intruder_species.unwrap_or(0)];
+            let gy = sim.model.gravity.y.abs();
+            let weight = sp.mass * gy;
+            let mean = if self.obs.spring_n > 0 {
+                self.obs.spring_sum / self.obs.spring_n as f64
+            } else {
+                0.0
+            };
+            TetherSummary {
+                k_s_n_per_m: t.k_s,
+                y0_m: t.y0,
+                mean_spring_force_n: mean,
+                weight_n: weight,
+                // F_lift = −(F_s + F_g) along y: F_g = −m g_y, so F_lift = m|g_y| − F_s
+                lift_over_weight: (weight - mean) / weight,
+                samples: self.obs.spring_n,
+                window_s: self.obs.spring_t,
+            }
+        });
+        let n_bed = self.scene.bed.as_ref().map(|b| b.count).unwrap_or(0);
+        Summary {
+            granlift_version: env!("CARGO_PKG_VERSION").into(),
+            scene: self.scene.name.clone(),
+            particles: n_bed,
+            mobile_particles: n,
+            glued_particles: st.glued.len(),
+            steps: st.step,
+            sim_time_s: sim.time(),
+            wall_time_s: self.obs.wall_before + session_wall,
+            particle_steps_per_s: n as f64 * session_steps as f64 / session_wall.max(1e-9),
+            threads: rayon::current_num_threads(),
+            h_c_m: hb.map(|x| x.0),
+            phi_bulk: hb.map(|x| x.1),
+            h_c_settled_m: self.obs.settled.map(|x| x.0),
+            phi_settled: self.obs.settled.map(|x| x.1),
+            max_overlap_over_d: self.obs.max_overlap,
+            kinetic_energy_j: st.kinetic_energy(&sim.model),
+            mean_ux_m_s: st.v.iter().map(|v| v.x).sum::<f64>() / n.max(1) as f64,
+            rebuilds: sim.lists.rebuilds,
+            steps_per_rebuild: st.step as f64 / sim.lists.rebuilds.max(1) as f64,
+            neighbours_per_particle: sim.lists.entries_per_particle(n),
+            profile_window_s: self.obs.slab.as_ref().map(|s| [s.t_first, s.t_last]),
+            profile_samples: self.obs.slab.as_ref().map(|s| s.samples).unwrap_or(0),
+            timing_s: timing,
+            tether,
+            extra: Default::default(),
+        }
+    }
+}
+
+/// Height of the plate (the lowest floor), or of the lowest particle bottom without one [m].
+fn base_floor(_scene: &Scene, sim: &Sim) -> f64 {
+    let plate = sim
+        .model
+        .walls
+        .iter()
+        .filter(|w| w.up)
+        .map(|w| w.y)
+        .fold(f64::INFINITY, f64::min);
+    if plate.is_finite() {
+        plate
+    } else {
+        (0..sim.state.n())
+            .map(|a| sim.state.x[a].y - sim.state.radius[a])
+            .fold(f64::INFINITY, f64::min)
+    }
+}
+
+/// Run a scene (validated) from scratch or from the checkpoint in `opts.out`.
+pub fn run(mut scene: Scene, scene_path: &Path, opts: &RunOptions) -> Result<Summary, RunError> {
+    if let Some(d) = opts.duration {
+        scene.time.duration = d;
+    }
+    std::fs::create_dir_all(&opts.out).map_err(io("creating the output folder"))?;
+    let interrupt = Arc::new(AtomicBool::new(false));
+    let _ = signal_hook::flag::register(signal_hook::consts::SIGINT, Arc::clone(&interrupt));
+    let _ = signal_hook::flag::register(signal_hook::consts::SIGTERM, Arc::clone(&interrupt));
+    let model = crate::scene::resolve(&scene);
+    let filled = fill_defaults(&scene, &model);
+    let (sim, obs, streams) = if opts.resume {
+        resume(&filled, opts)?
+    } else {
+        fresh(&filled, opts)?
+    };
+    let bin = filled.output.profiles.bin.unwrap_or(0.5 * sim.model.d_ref);
+    let start_t = filled
+        .output
+        .profiles
+        .start
+        .unwrap_or(0.5 * filled.time.duration);
+    let floor = base_floor(&filled, &sim);
+    let mut r = Runner {
+        profile_start: (start_t / sim.model.dt).round() as u64,
+        scene: filled,
+        scene_path,
+        opts,
+        sim,
+        obs,
+        streams,
+        floor,
+        bin,
+        interrupt,
+    };
+    r.drive()
+}
+
+fn fresh(scene: &Scene, opts: &RunOptions) -> Result<(Sim, Observers, Streams), RunError> {
+    write_atomic(&opts.out.join("scene.ron"), to_ron(scene).as_bytes())
+        .map_err(io("writing scene.ron"))?;
+    let _ = std::fs::remove_file(opts.out.join("checkpoint.bin"));
+    let sim = Sim::new(scene.clone())?;
+    let cols = thermo_columns();
+    let thermo = CsvStream::create(
+        &opts.out.join("thermo.csv"),
+        &header_comments(
+            scene,
+            &sim,
+            "thermo",
+            &[
+                (
+                    "kinetic_energy_j",
+                    "translational + rotational kinetic energy of the mobile particles [J]",
+                ),
+                (
+                    "mean_ux_m_s",
+                    "mean x velocity of the mobile particles [m/s]",
+                ),
+                ("contacts", "number of contacts (all kinds)"),
+                (
+                    "max_overlap_over_d",
+                    "largest overlap over the smaller diameter of its pair",
+                ),
+            ],
+        ),
+        &cols,
+    )
+    .map_err(io("creating thermo.csv"))?;
+    let tether = if let Some(t) = sim.tethers.first() {
+        Some(
+            CsvStream::create(
+                &opts.out.join("tether.csv"),
+                &header_comments(
+                    scene,
+                    &sim,
+                    "tether",
+                    &[
+                        (
+                            "spring",
+                            &format!("F_s = -k_s (y - y0), k_s = {} N/m, y0 = {} m", t.k_s, t.y0),
+                        ),
+                        ("y_m", "intruder height [m]"),
+                        ("spring_force_n", "F_s,y [N]"),
+                    ],
+                ),
+                &["t_s", "y_m", "spring_force_n"],
+            )
+            .map_err(io("creating tether.csv"))?,
+        )
+    } else {
+        None
+    };
+    let mut streams = Streams { thermo, tether };
+    // the initial state (step 0) as the first thermo row
+    streams
+        .thermo
+        .row(&thermo_row(&sim))
+        .map_err(io("writing thermo.csv"))?;
+    Ok((sim, Observers::default(), streams))
+}
+
+fn resume(scene: &Scene, opts: &RunOptions) -> Result<(Sim, Observers, Streams), RunError> {
+    let path = opts.out.join("checkpoint.bin");
+    if !path.exists() {
+        return Err(RunError::Refused(format!(
+            "cannot resume: {} does not exist (run without --resume to start afresh)",
+            path.display()
+        )));
+    }
+    let model = crate::scene::resolve(scene);
+    let radius = |s: u8| {
+        model
+            .species
+            .get(s as usize)
+            .map(|p| p.radius)
+            .unwrap_or(0.0)
+    };
+    let ck = checkpoint::read(&path, &radius)?;
+    let hash = scene_hash(scene);
+    if ck.meta.scene_hash != hash {
+        let old = std::fs::read_to_string(opts.out.join("scene.ron")).unwrap_or_default();
+        let diff = crate::app::scene_diff::differences(&old, &to_ron(scene));
+        return Err(RunError::Refused(format!(
+            "cannot resume: the scene differs from the one the checkpoint was written with ({}).\n\
+             Only `time.duration` and `output.checkpoint_wall_s` may change on resume; run the changed scene into a new --out folder.",
+            if diff.is_empty() {
+                "hash mismatch".to_string()
+            } else {
+                format!("changed: {}", diff.join(", "))
+            }
+        )));
+    }
+    let sim = Sim::from_checkpoint(scene.clone(), &ck)?;
+    let obs: Observers = serde_json::from_value(ck.meta.observers.clone()).unwrap_or_default();
+    let len = |k: &str| ck.meta.streams.get(k).copied().unwrap_or(0);
+    let thermo = CsvStream::resume(&opts.out.join("thermo.csv"), len("thermo.csv"))
+        .map_err(io("reopening thermo.csv"))?;
+    let tether = if sim.tethers.is_empty() {
+        None
+    } else {
+        Some(
+            CsvStream::resume(&opts.out.join("tether.csv"), len("tether.csv"))
+                .map_err(io("reopening tether.csv"))?,
+        )
+    };
+    write_atomic(&opts.out.join("scene.ron"), to_ron(scene).as_bytes())
+        .map_err(io("writing scene.ron"))?;
+    Ok((sim, obs, Streams { thermo, tether }))
+}
+
+impl Runner<'_> {
+    fn drive(&mut self) -> Result<Summary, RunError> {
+        let total = self.sim.model.total_steps;
+        let first = self.sim.state.step;
+        let t_end = total as f64 * self.sim.model.dt;
+        let mut progress = Progress::new(self.opts.quiet, first, total);
+        let sc = self.scene.clone();
+        let start = Instant::now();
+        let mut last_ck = Instant::now();
+        let mut session_steps = 0u64;
+        let watch_every = sc.watchdog.every;
+        while self.sim.state.step < total {
+            let next = self.sim.state.step + 1;
+            let diag = next % sc.output.thermo_every == 0 || next % watch_every == 0;
+            self.sim.step(diag);
+            session_steps += 1;
+            let t_obs = Instant::now();
+            if next % watch_every == 0
+                && let Err(d) =
+                    watchdog::check(&sc, &self.sim.model, &self.sim.state, &self.sim.forces)
+            {
+                progress.finish();
+                let msg = format!("{d}");
+                let _ = write_atomic(&self.opts.out.join("diagnosis.txt"), msg.as_bytes());
+                let _ = self.streams.lengths();
+                return Err(RunError::Watchdog(
+                    d,
+                    self.opts.out.join("checkpoint.bin").display().to_string(),
+                ));
+            }
+            self.observe(diag)?;
+            self.sim.timers.add("output", t_obs.elapsed());
+            if next % 200 == 0 {
+                progress.update(next, self.sim.time(), t_end, "");
+            }
+            let interrupted = self.interrupt.load(Ordering::Relaxed)
+                || self
+                    .opts
+                    .stop_after_steps
+                    .is_some_and(|n| session_steps >= n);
+            if interrupted || last_ck.elapsed().as_secs_f64() >= sc.output.checkpoint_wall_s {
+                // checkpoints only from a watchdog-clean state
+                if let Err(d) =
+                    watchdog::check(&sc, &self.sim.model, &self.sim.state, &self.sim.forces)
+                {
+                    progress.finish();
+                    return Err(RunError::Watchdog(
+                        d,
+                        self.opts.out.join("checkpoint.bin").display().to_string(),
+                    ));
+                }
+                let t0 = Instant::now();
+                self.checkpoint(start.elapsed().as_secs_f64())?;
+                self.sim.timers.add("output", t0.elapsed());
+                last_ck = Instant::now();
+                if interrupted {
+                    progress.finish();
+                    let summary = self.summary(start.elapsed().as_secs_f64(), session_steps);
+                    let _ = write_atomic(
+                        &self.opts.out.join("summary.json"),
+                        serde_json::to_string_pretty(&summary)
+                            .unwrap_or_default()
+                            .as_bytes(),
+                    );
+                    return Err(RunError::Interrupted {
+                        step: self.sim.state.step,
+                        t: self.sim.time(),
+                        dir: self.opts.out.display().to_string(),
+                        scene: self.scene_path.display().to_string(),
+                    });
+                }
+            }
+        }
+        progress.finish();
+        let wall = start.elapsed().as_secs_f64();
+        self.checkpoint(wall)?;
+        let summary = self.summary(wall, session_steps);
+        write_atomic(
+            &self.opts.out.join("summary.json"),
+            serde_json::to_string_pretty(&summary)
+                .unwrap_or_default()
+                .as_bytes(),
+        )
+        .map_err(io("writing summary.json"))?;
+        if !self.opts.quiet {
+            eprintln!("{}", self.sim.timers.table(wall));
+            eprintln!(
+                "{} mobile particles, {} steps in {:.2} s: {:.3e} particle-steps/s on {} thread(s); {} list rebuilds",
+                self.sim.state.n(),
+                session_steps,
+                wall,
+                summary.particle_steps_per_s,
+                summary.threads,
+                self.sim.lists.rebuilds
+            );
+        }
+        Ok(summary)
+    }
+}

@@ -1,0 +1,18 @@
+//! granlift: a pure-Rust discrete element method (DEM) simulator for dense granular flows.
+//!
+//! Data flow: a RON [`scene`] is parsed and validated, resolved into a [`scene::Model`],
+//! built into a hecs [`World`](hecs::World) of entities ([`world`]), packed into dense
+//! arrays ([`state`]) and stepped by the ordered systems of [`schedule`]. Probes observe the
+//! state at their cadences; outputs are written atomically ([`output`]).
+
+pub mod app;
+pub mod output;
+pub mod probe;
+pub mod scene;
+pub mod schedule;
+pub mod sim;
+pub mod state;
+pub mod systems;
+pub mod world;
+
+pub use sim::Sim;

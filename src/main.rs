@@ -1,0 +1,140 @@
+//! The granlift command line: parse, load the scene, run, report.
+
+use clap::{Parser, Subcommand};
+use granlift::app::{check, run};
+use granlift::scene;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(
+    name = "granlift",
+    version,
+    about = "DEM simulator for dense granular flows"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run a scene.
+    Run {
+        /// The scene file (RON).
+        scene: PathBuf,
+        /// Output folder (default: runs/<scene file stem>/).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Override the scene's duration [s].
+        #[arg(long)]
+        duration: Option<f64>,
+        /// Worker threads (default: all cores). Results do not depend on it.
+        #[arg(long)]
+        threads: Option<usize>,
+        /// No progress output.
+        #[arg(long)]
+        quiet: bool,
+        /// Continue from the checkpoint in the output folder.
+        #[arg(long)]
+        resume: bool,
+        /// Stop with a checkpoint after this many steps (testing the resume path).
+        #[arg(long, hide = true)]
+        stop_after_steps: Option<u64>,
+    },
+    /// Validate a scene and print its derived numbers; runs nothing.
+    Check { scene: PathBuf },
+}
+
+fn load(path: &PathBuf) -> Result<(scene::Scene, Vec<String>), ExitCode> {
+    match scene::load(path) {
+        Ok((s, _, w)) => Ok((s, w)),
+        Err(e) => {
+            eprintln!("{:?}", miette::Report::new(e));
+            Err(ExitCode::from(2))
+        }
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match cli.command {
+        Command::Check { scene } => {
+            let (s, warnings) = match load(&scene) {
+                Ok(x) => x,
+                Err(c) => return c,
+            };
+            print!("{}", check::report(&s, &warnings));
+            ExitCode::SUCCESS
+        }
+        Command::Run {
+            scene,
+            out,
+            duration,
+            threads,
+            quiet,
+            resume,
+            stop_after_steps,
+        } => {
+            let (s, warnings) = match load(&scene) {
+                Ok(x) => x,
+                Err(c) => return c,
+            };
+            if !quiet {
+                for w in &warnings {
+                    eprintln!("{w}");
+                }
+            }
+            let stem = scene
+                .file_stem()
+                .map(|s| s.to_string_lossy().to_string())
+                .unwrap_or_else(|| "run".into());
+            let out = out.unwrap_or_else(|| PathBuf::from("runs").join(stem));
+            let threads = threads.unwrap_or_else(|| {
+                std::thread::available_parallelism()
+                    .map(|n| n.get())
+                    .unwrap_or(1)
+            });
+            let opts = run::RunOptions {
+                out,
+                duration,
+                threads,
+                quiet,
+                resume,
+                stop_after_steps,
+            };
+            let pool = match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
+                Ok(p) => p,
+                Err(e) => {
+                    eprintln!("error: cannot start {threads} threads: {e}");
+                    return ExitCode::from(1);
+                }
+            };
+            match pool.install(|| run::run(s, &scene, &opts)) {
+                Ok(summary) => {
+                    if !quiet {
+                        eprintln!("outputs in {}", opts.out.display());
+                        if let (Some(h), Some(p)) = (summary.h_c_m, summary.phi_bulk) {
+                            eprintln!("h_c = {h:.4} m, bulk φ = {p:.4} (time-averaged)");
+                        }
+                    }
+                    ExitCode::SUCCESS
+                }
+                Err(run::RunError::Interrupted {
+                    step,
+                    t,
+                    dir,
+                    scene,
+                }) => {
+                    eprintln!("interrupted at step {step} (t = {t:.4} s); checkpoint written.");
+                    eprintln!("resume with: granlift run {scene} --resume --out {dir}");
+                    ExitCode::from(130)
+                }
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    ExitCode::from(1)
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,9 @@
+//! Outputs: atomic files, CSV streams, the summary, timing, progress, checkpoints,
+//! particle frames (VTK, LAMMPS dump) and plots.
+
+pub mod atomic;
+pub mod checkpoint;
+pub mod csv;
+pub mod progress;
+pub mod summary;
+pub mod timing;

@@ -1,0 +1,3 @@
+//! Probes: observers that sample the state at their cadences.
+
+pub mod slab;

@@ -1,0 +1,118 @@
+//! The step, in order. This is the one place to read what a step does.
+//!
+//! ```text
+//!   integrate.kick_drift   v += F/m dt/2, ω += τ/I dt/2, x += v dt
+//!   periodic.wrap          ┐ only when the rebuild test fires: wrap x, z into the box,
+//!   broadphase.rebuild     ┘ reorder along the cell curve, rebuild the lists
+//!   gravity                F = m g, τ = 0
+//!   contact                pair forces and torques (sphere–sphere, glued, walls)
+//!   tether                 F_y += −k_s (y − y0)             (only with an intruder)
+//!   integrate.kick         v += F/m dt/2, ω += τ/I dt/2
+//! then, at their cadences (driven by the runner): probes → output → checkpoint.
+//! ```
+//!
+//! The scene decides which systems exist: no intruder → no tether system; the contact law
+//! is chosen once and monomorphised; probes exist only if configured.
+
+use crate::sim::Sim;
+use crate::systems::{contact, gravity, integrate, tether};
+
+/// One system of the physics step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum System {
+    KickDrift,
+    Broadphase,
+    Gravity,
+    Contact,
+    Tether,
+    Kick,
+}
+
+impl System {
+    pub fn name(self) -> &'static str {
+        match self {
+            System::KickDrift | System::Kick => "integrate",
+            System::Broadphase => "broadphase",
+            System::Gravity => "gravity",
+            System::Contact => "contact",
+            System::Tether => "tether",
+        }
+    }
+}
+
+/// The ordered systems of a scene.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Schedule {
+    pub systems: Vec<System>,
+}
+
+impl Schedule {
+    /// The systems a scene needs.
+    pub fn for_scene(has_tether: bool) -> Schedule {
+        let mut systems = vec![
+            System::KickDrift,
+            System::Broadphase,
+            System::Gravity,
+            System::Contact,
+        ];
+        if has_tether {
+            systems.push(System::Tether);
+        }
+        systems.push(System::Kick);
+        Schedule { systems }
+    }
+
+    /// The systems that compute forces at the current positions (used once before the first
+    /// step of a fresh run, and by tests).
+    pub fn force_systems(&self) -> impl Iterator<Item = System> + '_ {
+        self.systems
+            .iter()
+            .copied()
+            .filter(|s| !matches!(s, System::KickDrift | System::Kick))
+    }
+}
+
+/// Run one system.
+pub fn run_system(sim: &mut Sim, s: System, diag: bool) {
+    let t0 = std::time::Instant::now();
+    match s {
+        System::KickDrift => integrate::kick_drift(&mut sim.state, &sim.model),
+        System::Broadphase => {
+            if sim.lists.needs_rebuild(&sim.state, sim.model.rebuild) {
+                sim.lists.rebuild(&mut sim.state, &sim.model);
+            }
+        }
+        System::Gravity => {
+            let g = sim.model.gravity_at(sim.state.step);
+            gravity::apply(&mut sim.state, &sim.model, g);
+        }
+        System::Contact => contact::evaluate(
+            sim.model.law,
+            &mut sim.state,
+            &mut sim.lists,
+            &sim.model,
+            &mut sim.forces,
+            diag,
+        ),
+        System::Tether => sim.spring_force = tether::apply(&mut sim.state, &sim.tethers),
+        System::Kick => integrate::kick(&mut sim.state, &sim.model),
+    }
+    sim.timers.add(s.name(), t0.elapsed());
+}
+
+/// One full step.
+pub fn step(sim: &mut Sim, diag: bool) {
+    for k in 0..sim.schedule.systems.len() {
+        let s = sim.schedule.systems[k];
+        run_system(sim, s, diag);
+    }
+    sim.state.step += 1;
+}
+
+/// Force evaluation at the current positions without moving anything (start of a run).
+pub fn prime(sim: &mut Sim) {
+    let systems: Vec<System> = sim.schedule.force_systems().collect();
+    for s in systems {
+        run_system(sim, s, true);
+    }
+}

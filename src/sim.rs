@@ -1,0 +1,129 @@
+//! A simulation: the scene, its resolved model, the World, the dense state, the workspace
+//! and the schedule.
+
+use crate::output::timing::Timers;
+use crate::scene::resolve::{Model, TangentialKind, resolve};
+use crate::scene::schema::Scene;
+use crate::schedule::{self, Schedule};
+use crate::state::State;
+use crate::systems::broadphase::Lists;
+use crate::systems::contact::forces::ForceWork;
+use crate::systems::tether::TetherSpec;
+use crate::world::components::{ParticleId, Tether};
+use crate::world::{BuildError, build_world};
+use hecs::World;
+
+/// Everything a running simulation holds.
+pub struct Sim {
+    pub scene: Scene,
+    pub model: Model,
+    /// Entities and components (synced from `state` by [`Sim::sync_world`]).
+    pub world: World,
+    /// What a checkpoint holds.
+    pub state: State,
+    /// Workspace: neighbour lists (their histories are state, see `Lists::export_history`).
+    pub lists: Lists,
+    pub forces: ForceWork,
+    pub schedule: Schedule,
+    pub timers: Timers,
+    pub tethers: Vec<TetherSpec>,
+    /// Spring force F_s,y of the (first) tether at the last evaluation [N].
+    pub spring_force: f64,
+}
+
+impl Sim {
+    /// Build a fresh simulation from a validated scene and compute the initial forces.
+    pub fn new(scene: Scene) -> Result<Sim, BuildError> {
+        let model = resolve(&scene);
+        let world = build_world(&scene, &model)?;
+        let mut sim = Sim::from_world(scene, model, world);
+        sim.lists.rebuild(&mut sim.state, &sim.model);
+        schedule::prime(&mut sim);
+        sim.timers.reset();
+        Ok(sim)
+    }
+
+    /// A simulation over an existing World (no forces computed yet, no list built).
+    pub fn from_world(scene: Scene, model: Model, world: World) -> Sim {
+        let state = State::from_world(&world, &model);
+        let tethers: Vec<TetherSpec> = world
+            .query::<(&ParticleId, &Tether)>()
+            .iter()
+            .map(|(id, t)| TetherSpec {
+                id: id.0,
+                k_s: t.k_s,
+                y0: t.y0,
+            })
+            .collect();
+        let history = model.law.tangential != TangentialKind::None;
+        let lists = Lists::new(&model, history);
+        let schedule = Schedule::for_scene(!tethers.is_empty());
+        Sim {
+            scene,
+            model,
+            world,
+            state,
+            lists,
+            forces: ForceWork::default(),
+            schedule,
+            timers: Timers::default(),
+            tethers,
+            spring_force: 0.0,
+        }
+    }
+
+    /// A simulation continuing from a checkpoint of the same scene.
+    pub fn from_checkpoint(
+        scene: Scene,
+        ck: &crate::output::checkpoint::Checkpoint,
+    ) -> Result<Sim, BuildError> {
+        let model = resolve(&scene);
+        let world = build_world(&scene, &model)?;
+        let mut sim = Sim::from_world(scene, model, world);
+        if ck.state.n() != sim.state.n() || ck.state.glued.len() != sim.state.glued.len() {
+            return Err(BuildError(format!(
+                "the checkpoint holds {} mobile and {} glued particles, the scene builds {} and {}",
+                ck.state.n(),
+                ck.state.glued.len(),
+                sim.state.n(),
+                sim.state.glued.len()
+            )));
+        }
+        sim.state = ck.state.clone();
+        let c = ck.meta.common;
+        sim.lists.restore(
+            &sim.state,
+            &sim.model,
+            &ck.history,
+            ck.meta.rebuilds,
+            ck.meta.last_build_step,
+            glam::DVec3::new(c[0], c[1], c[2]),
+        );
+        sim.spring_force = ck.meta.spring_force;
+        sim.sync_world();
+        Ok(sim)
+    }
+
+    /// Advance one step; `diag` fills contact diagnostics and records.
+    pub fn step(&mut self, diag: bool) {
+        schedule::step(self, diag);
+    }
+
+    /// Simulated time [s].
+    pub fn time(&self) -> f64 {
+        self.state.step as f64 * self.model.dt
+    }
+
+    /// Write the dense state back to the World's components.
+    pub fn sync_world(&mut self) {
+        self.state
+            .write_back(&mut self.world, self.model.lx, self.model.lz);
+    }
+
+    /// Slot of the intruder (the first tethered particle), if any.
+    pub fn intruder_slot(&self) -> Option<usize> {
+        self.tethers
+            .first()
+            .map(|t| self.state.slot_of_id[t.id as usize] as usize)
+    }
+}

@@ -1,0 +1,226 @@
+//! The simulation state: what a checkpoint holds. Dense per-particle arrays in storage order
+//! (the broadphase permutes them along the cell order at every list rebuild), the glued
+//! spheres, and the step counter. The contact histories are state too; they live aligned
+//! with the neighbour lists for speed and are exported by id (see
+//! [`crate::systems::broadphase::Lists::export_history`]).
+//!
+//! Built from the World ([`State::from_world`]) and written back to it
+//! ([`State::write_back`]) whenever an output reads the World.
+
+use crate::scene::resolve::Model;
+use crate::world::components::*;
+use glam::DVec3;
+use hecs::World;
+
+/// Glued spheres: static, never integrated.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct GluedSet {
+    pub id: Vec<u32>,
+    pub species: Vec<u8>,
+    pub radius: Vec<f64>,
+    pub x: Vec<DVec3>,
+}
+
+impl GluedSet {
+    pub fn len(&self) -> usize {
+        self.id.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.id.is_empty()
+    }
+}
+
+/// Dense state of the mobile particles.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct State {
+    /// Steps done; simulated time is `step × dt`.
+    pub step: u64,
+    /// Stable ids, storage order.
+    pub id: Vec<u32>,
+    pub species: Vec<u8>,
+    pub radius: Vec<f64>,
+    /// Centres [m], continuous between list rebuilds (wrapped into the box at rebuilds).
+    pub x: Vec<DVec3>,
+    pub v: Vec<DVec3>,
+    pub w: Vec<DVec3>,
+    /// Force and torque of the last evaluation (needed by the next velocity-Verlet kick).
+    pub f: Vec<DVec3>,
+    pub t: Vec<DVec3>,
+    /// Centres at the last list build: the list is a function of these, so a checkpoint that
+    /// stores them restarts bit-identically at any step.
+    pub x_ref: Vec<DVec3>,
+    /// Slots [0, n_small) are in the cell list; [n_small, n) are large (the intruder).
+    pub n_small: usize,
+    pub glued: GluedSet,
+    /// Storage slot of each mobile id.
+    pub slot_of_id: Vec<u32>,
+}
+
+impl State {
+    pub fn n(&self) -> usize {
+        self.x.len()
+    }
+
+    /// Whether a mobile species is "large": cut out of the cell list and paired with the bed
+    /// through the cells it covers, so that cells stay sized for the bed.
+    pub fn is_large(model: &Model, species: usize) -> bool {
+        model.species[species].diameter > model.d_ref * (1.0 + 1e-9)
+    }
+
+    /// Dense arrays from the World's entities: mobile particles by id, small first.
+    pub fn from_world(world: &World, model: &Model) -> State {
+        let mut mobile: Vec<(u32, u8, DVec3, DVec3, DVec3)> = world
+            .query::<(
+                &ParticleId,
+                &SpeciesId,
+                &Position,
+                &Velocity,
+                &AngularVelocity,
+            )>()
+            .without::<&Glued>()
+            .iter()
+            .map(|(id, s, x, v, w)| (id.0, s.0, x.0, v.0, w.0))
+            .collect();
+        mobile.sort_by_key(|m| (State::is_large(model, m.1 as usize), m.0));
+        let mut glued: Vec<(u32, u8, DVec3)> = world
+            .query::<(&ParticleId, &SpeciesId, &Position, &Glued)>()
+            .iter()
+            .map(|(id, s, x, _)| (id.0, s.0, x.0))
+            .collect();
+        glued.sort_by_key(|g| g.0);
+        let n_small = mobile
+            .iter()
+            .filter(|m| !State::is_large(model, m.1 as usize))
+            .count();
+        let n = mobile.len();
+        let mut st = State {
+            step: 0,
+            id: mobile.iter().map(|m| m.0).collect(),
+            species: mobile.iter().map(|m| m.1).collect(),
+            radius: mobile
+                .iter()
+                .map(|m| model.species[m.1 as usize].radius)
+                .collect(),
+            x: mobile.iter().map(|m| m.2).collect(),
+            v: mobile.iter().map(|m| m.3).collect(),
+            w: mobile.iter().map(|m| m.4).collect(),
+            f: vec![DVec3::ZERO; n],
+            t: vec![DVec3::ZERO; n],
+            x_ref: mobile.iter().map(|m| m.2).collect(),
+            n_small,
+            glued: GluedSet {
+                id: glued.iter().map(|g| g.0).collect(),
+                species: glued.iter().map(|g| g.1).collect(),
+                radius: glued
+                    .iter()
+                    .map(|g| model.species[g.1 as usize].radius)
+                    .collect(),
+                x: glued.iter().map(|g| g.2).collect(),
+            },
+            slot_of_id: vec![],
+        };
+        st.update_slots();
+        st
+    }
+
+    /// Recompute `slot_of_id` after a permutation.
+    pub fn update_slots(&mut self) {
+        let max = self
+            .id
+            .iter()
+            .copied()
+            .max()
+            .map(|m| m as usize + 1)
+            .unwrap_or(0);
+        self.slot_of_id.clear();
+        self.slot_of_id.resize(max, u32::MAX);
+        for (s, &id) in self.id.iter().enumerate() {
+            self.slot_of_id[id as usize] = s as u32;
+        }
+    }
+
+    /// Apply a permutation to the small particles: new slot `k` takes old slot `perm[k]`.
+    /// `scratch` is reused between calls.
+    pub fn permute_small(&mut self, perm: &[u32], scratch: &mut PermuteScratch) {
+        debug_assert_eq!(perm.len(), self.n_small);
+        fn apply<T: Copy>(v: &mut Vec<T>, perm: &[u32], tmp: &mut Vec<T>) {
+            tmp.clear();
+            tmp.extend(perm.iter().map(|&p| v[p as usize]));
+            v[..perm.len()].copy_from_slice(tmp);
+        }
+        apply(&mut self.x, perm, &mut scratch.v3);
+        apply(&mut self.v, perm, &mut scratch.v3);
+        apply(&mut self.w, perm, &mut scratch.v3);
+        apply(&mut self.f, perm, &mut scratch.v3);
+        apply(&mut self.t, perm, &mut scratch.v3);
+        apply(&mut self.radius, perm, &mut scratch.f);
+        apply(&mut self.id, perm, &mut scratch.u32s);
+        apply(&mut self.species, perm, &mut scratch.u8s);
+        self.update_slots();
+    }
+
+    /// Write positions (wrapped into the box), velocities, spins and forces back to the
+    /// World's components.
+    pub fn write_back(&self, world: &mut World, lx: f64, lz: f64) {
+        for (id, x, v, w, f) in world
+            .query_mut::<(
+                &ParticleId,
+                &mut Position,
+                &mut Velocity,
+                &mut AngularVelocity,
+                &mut Force,
+            )>()
+            .without::<&Glued>()
+        {
+            let s = self.slot_of_id[id.0 as usize] as usize;
+            x.0 = wrap_point(self.x[s], lx, lz);
+            v.0 = self.v[s];
+            w.0 = self.w[s];
+            f.0 = self.f[s];
+        }
+    }
+
+    /// Total kinetic energy (translation and rotation) [J], summed in id order so that it
+    /// does not depend on the storage order.
+    pub fn kinetic_energy(&self, model: &Model) -> f64 {
+        let mut e = 0.0;
+        for &s in &self.slot_of_id {
+            if s == u32::MAX {
+                continue;
+            }
+            let s = s as usize;
+            let sp = &model.species[self.species[s] as usize];
+            e += 0.5 * sp.mass * self.v[s].length_squared()
+                + 0.5 / sp.inv_inertia * self.w[s].length_squared();
+        }
+        e
+    }
+}
+
+/// Reusable buffers for [`State::permute_small`].
+#[derive(Debug, Default)]
+pub struct PermuteScratch {
+    pub v3: Vec<DVec3>,
+    pub f: Vec<f64>,
+    pub u32s: Vec<u32>,
+    pub u8s: Vec<u8>,
+}
+
+/// Wrap x and z into [0, l).
+#[inline]
+pub fn wrap_coord(x: f64, l: f64) -> f64 {
+    let mut y = x - l * (x / l).floor();
+    if y >= l {
+        y -= l;
+    }
+    if y < 0.0 {
+        y = 0.0;
+    }
+    y
+}
+
+/// Wrap a point's x and z into the box.
+#[inline]
+pub fn wrap_point(p: DVec3, lx: f64, lz: f64) -> DVec3 {
+    DVec3::new(wrap_coord(p.x, lx), p.y, wrap_coord(p.z, lz))
+}

@@ -1,0 +1,186 @@
+//! The cell grid of the small particles: cells at least one cutoff (bed diameter + skin)
+//! wide, periodic in x and z, covering the particles' height range in y (the top layer
+//! collects everything above a cap, so a particle ejected far above the bed costs one tall
+//! cell, not millions of empty ones). Cells are ranked along a Morton curve; sorting the
+//! particles by cell rank gives the storage order, so every cell is a contiguous slot range.
+
+use glam::DVec3;
+
+/// Grid geometry and per-cell slot ranges.
+#[derive(Debug, Clone, Default)]
+pub struct CellGrid {
+    pub nx: usize,
+    pub ny: usize,
+    pub nz: usize,
+    /// Cell sizes [m].
+    pub cx: f64,
+    pub cy: f64,
+    pub cz: f64,
+    /// Bottom of the lowest layer [m].
+    pub y0: f64,
+    /// Morton rank of each cell (linear index `(iy nz + iz) nx + ix`).
+    pub rank: Vec<u32>,
+    /// Slot range of each cell by rank: `start[r]..start[r + 1]`.
+    pub start: Vec<u32>,
+    /// Cell (linear index) of each small particle, storage order.
+    pub cell_of: Vec<u32>,
+    dims: (usize, usize, usize),
+}
+
+/// Spread the low 21 bits of `v` three apart.
+fn spread3(mut v: u64) -> u64 {
+    v &= 0x1f_ffff;
+    v = (v | (v << 32)) & 0x1f00000000ffff;
+    v = (v | (v << 16)) & 0x1f0000ff0000ff;
+    v = (v | (v << 8)) & 0x100f00f00f00f00f;
+    v = (v | (v << 4)) & 0x10c30c30c30c30c3;
+    v = (v | (v << 2)) & 0x1249249249249249;
+    v
+}
+
+impl CellGrid {
+    pub fn ncells(&self) -> usize {
+        self.nx * self.ny * self.nz
+    }
+
+    #[inline]
+    pub fn linear(&self, ix: usize, iy: usize, iz: usize) -> usize {
+        (iy * self.nz + iz) * self.nx + ix
+    }
+
+    /// Cell coordinates of a (wrapped) point.
+    #[inline]
+    pub fn coords(&self, p: DVec3) -> (usize, usize, usize) {
+        let ix = ((p.x / self.cx) as isize).clamp(0, self.nx as isize - 1) as usize;
+        let iz = ((p.z / self.cz) as isize).clamp(0, self.nz as isize - 1) as usize;
+        let fy = ((p.y - self.y0) / self.cy).floor();
+        let iy = if fy.is_nan() {
+            0
+        } else {
+            (fy.max(0.0) as usize).min(self.ny - 1)
+        };
+        (ix, iy, iz)
+    }
+
+    /// Size the grid for cutoff `cut` over the wrapped points `x` (periodic lengths lx, lz).
+    /// The number of layers is capped at `max_layers`; the top layer then reaches up to the
+    /// highest point.
+    pub fn resize(&mut self, x: &[DVec3], lx: f64, lz: f64, cut: f64, max_layers: usize) {
+        let nx = ((lx / cut).floor() as usize).max(1);
+        let nz = ((lz / cut).floor() as usize).max(1);
+        let (mut ymin, mut ymax) = (f64::INFINITY, f64::NEG_INFINITY);
+        for p in x {
+            ymin = ymin.min(p.y);
+            ymax = ymax.max(p.y);
+        }
+        if !ymin.is_finite() {
+            ymin = 0.0;
+            ymax = 0.0;
+        }
+        let ny = (((ymax - ymin) / cut).floor() as usize + 1).clamp(1, max_layers.max(1));
+        self.nx = nx;
+        self.nz = nz;
+        self.ny = ny;
+        self.cx = lx / nx as f64;
+        self.cz = lz / nz as f64;
+        self.cy = cut;
+        self.y0 = ymin;
+        if self.dims != (nx, ny, nz) {
+            self.dims = (nx, ny, nz);
+            let mut order: Vec<(u64, u32)> = Vec::with_capacity(self.ncells());
+            for iy in 0..ny {
+                for iz in 0..nz {
+                    for ix in 0..nx {
+                        let code = spread3(ix as u64)
+                            | (spread3(iy as u64) << 1)
+                            | (spread3(iz as u64) << 2);
+                        order.push((code, self.linear(ix, iy, iz) as u32));
+                    }
+                }
+            }
+            order.sort_unstable();
+            self.rank = vec![0; self.ncells()];
+            for (r, &(_, lin)) in order.iter().enumerate() {
+                self.rank[lin as usize] = r as u32;
+            }
+        }
+    }
+
+    /// Counting sort of the points by cell rank: fills `perm` (new slot → old slot), the cell
+    /// ranges, and `cell_of` in the new order. Stable, so equal cells keep their order.
+    pub fn sort(&mut self, x: &[DVec3], perm: &mut Vec<u32>, counts: &mut Vec<u32>) {
+        let nc = self.ncells();
+        counts.clear();
+        counts.resize(nc + 1, 0);
+        let mut cell_tmp = std::mem::take(&mut self.cell_of);
+        cell_tmp.clear();
+        for p in x {
+            let (ix, iy, iz) = self.coords(*p);
+            let r = self.rank[self.linear(ix, iy, iz)];
+            cell_tmp.push(self.linear(ix, iy, iz) as u32);
+            counts[r as usize + 1] += 1;
+        }
+        for r in 0..nc {
+            counts[r + 1] += counts[r];
+        }
+        self.start.clear();
+        self.start.extend_from_slice(counts);
+        perm.clear();
+        perm.resize(x.len(), 0);
+        let mut cell_new = vec![0u32; x.len()];
+        for (old, &lin) in cell_tmp.iter().enumerate() {
+            let r = self.rank[lin as usize] as usize;
+            let k = counts[r] as usize;
+            counts[r] += 1;
+            perm[k] = old as u32;
+            cell_new[k] = lin;
+        }
+        self.cell_of = cell_new;
+    }
+
+    /// Slot range of the cell at linear index `lin`.
+    #[inline]
+    pub fn range(&self, lin: usize) -> (usize, usize) {
+        let r = self.rank[lin] as usize;
+        (self.start[r] as usize, self.start[r + 1] as usize)
+    }
+
+    /// Cell coordinates of a linear index.
+    #[inline]
+    pub fn unlinear(&self, lin: usize) -> (usize, usize, usize) {
+        let ix = lin % self.nx;
+        let rest = lin / self.nx;
+        (ix, rest / self.nz, rest % self.nz)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sort_groups_points_by_cell() {
+        let mut g = CellGrid::default();
+        let pts: Vec<DVec3> = (0..200)
+            .map(|i| {
+                let f = i as f64;
+                DVec3::new((f * 0.37) % 1.0, (f * 0.11) % 2.0, (f * 0.73) % 1.0)
+            })
+            .collect();
+        g.resize(&pts, 1.0, 1.0, 0.3, 100);
+        let (mut perm, mut counts) = (vec![], vec![]);
+        g.sort(&pts, &mut perm, &mut counts);
+        let mut seen = vec![false; pts.len()];
+        for lin in 0..g.ncells() {
+            let (a, b) = g.range(lin);
+            for k in a..b {
+                let p = pts[perm[k] as usize];
+                let (ix, iy, iz) = g.coords(p);
+                assert_eq!(g.linear(ix, iy, iz), lin);
+                assert_eq!(g.cell_of[k] as usize, lin);
+                seen[perm[k] as usize] = true;
+            }
+        }
+        assert!(seen.iter().all(|&s| s));
+    }
+}

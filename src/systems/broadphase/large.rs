@@ -1,0 +1,181 @@
+//! Pairs that involve a sphere outside the cell list: glued spheres (the rough base) and
+//! large mobile spheres (the intruder, up to 10 d_p). Each such sphere scans the cells its
+//! reach covers, so the cells stay sized for the bed; large–large and large–glued pairs are
+//! found by brute force (there are few of them).
+
+use super::cell_grid::CellGrid;
+use super::pair_list::shift_code;
+use crate::scene::resolve::Model;
+use crate::state::State;
+use glam::DVec3;
+
+/// A pair outside the small–small list. `a` is a mobile slot; `b` is a mobile slot or, if
+/// `glued`, an index into the glued set. r = x_a − (x_b + shift[code]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ExtraPair {
+    pub a: u32,
+    pub b: u32,
+    pub glued: bool,
+    pub code: u8,
+    /// Index into `Model::pair` (mobile b) or `Model::pair_glued` (glued b).
+    pub pp: u32,
+}
+
+/// Minimum-image displacement a − b and the image code of b.
+#[inline]
+pub fn min_image(a: DVec3, b: DVec3, lx: f64, lz: f64) -> (DVec3, u8) {
+    let d = a - b;
+    let sx = (d.x / lx).round().clamp(-1.0, 1.0);
+    let sz = (d.z / lz).round().clamp(-1.0, 1.0);
+    (
+        DVec3::new(d.x - sx * lx, d.y, d.z - sz * lz),
+        shift_code(sx as i32, sz as i32) as u8,
+    )
+}
+
+/// Visit every small slot in the cells within `reach` of `c` (wrapped point), each once.
+pub fn for_cells_within(grid: &CellGrid, c: DVec3, reach: f64, mut visit: impl FnMut(usize)) {
+    if grid.ncells() == 0 {
+        return;
+    }
+    let iy0 = ((c.y - reach - grid.y0) / grid.cy).floor();
+    let iy1 = ((c.y + reach - grid.y0) / grid.cy).floor();
+    if iy1 < 0.0 {
+        return;
+    }
+    let iy0 = iy0.max(0.0) as usize;
+    let iy1 = (iy1 as usize).min(grid.ny - 1);
+    if iy0 > iy1 {
+        return;
+    }
+    let span = |cc: f64, cs: f64, n: usize| -> (i64, i64) {
+        let a = ((cc - reach) / cs).floor() as i64;
+        let b = ((cc + reach) / cs).floor() as i64;
+        if b - a + 1 >= n as i64 {
+            (0, n as i64 - 1)
+        } else {
+            (a, b)
+        }
+    };
+    let (x0, x1) = span(c.x, grid.cx, grid.nx);
+    let (z0, z1) = span(c.z, grid.cz, grid.nz);
+    for iy in iy0..=iy1 {
+        for iz in z0..=z1 {
+            let jz = iz.rem_euclid(grid.nz as i64) as usize;
+            for ix in x0..=x1 {
+                let jx = ix.rem_euclid(grid.nx as i64) as usize;
+                let (a, b) = grid.range(grid.linear(jx, iy, jz));
+                for j in a..b {
+                    visit(j);
+                }
+            }
+        }
+    }
+}
+
+/// Build the extra pairs from the (wrapped) reference positions.
+pub fn build_extra(
+    out: &mut Vec<ExtraPair>,
+    grid: &CellGrid,
+    st: &State,
+    model: &Model,
+    skin: f64,
+) {
+    out.clear();
+    let ns = model.ns();
+    let (lx, lz) = (model.lx, model.lz);
+    let ns_small = st.n_small;
+    let rmax_small = st.radius[..ns_small].iter().copied().fold(0.0, f64::max);
+    // glued sphere against small particles
+    for g in 0..st.glued.len() {
+        let cg = st.glued.x[g];
+        let rg = st.glued.radius[g];
+        let sg = st.glued.species[g] as usize;
+        for_cells_within(grid, cg, rg + rmax_small + skin, |j| {
+            let (r, code) = min_image(st.x_ref[j], cg, lx, lz);
+            let c = rg + st.radius[j] + skin;
+            if r.length_squared() < c * c {
+                let sj = st.species[j] as usize;
+                out.push(ExtraPair {
+                    a: j as u32,
+                    b: g as u32,
+                    glued: true,
+                    code,
+                    pp: (sj * ns + sg) as u32,
+                });
+            }
+        });
+    }
+    // large mobile spheres
+    for a in ns_small..st.n() {
+        let ca = st.x_ref[a];
+        let ra = st.radius[a];
+        let sa = st.species[a] as usize;
+        for_cells_within(grid, ca, ra + rmax_small + skin, |j| {
+            let (r, code) = min_image(ca, st.x_ref[j], lx, lz);
+            let c = ra + st.radius[j] + skin;
+            if r.length_squared() < c * c {
+                let sj = st.species[j] as usize;
+                out.push(ExtraPair {
+                    a: a as u32,
+                    b: j as u32,
+                    glued: false,
+                    code,
+                    pp: (sa * ns + sj) as u32,
+                });
+            }
+        });
+        for b in (a + 1)..st.n() {
+            let (r, code) = min_image(ca, st.x_ref[b], lx, lz);
+            let c = ra + st.radius[b] + skin;
+            if r.length_squared() < c * c {
+                let sb = st.species[b] as usize;
+                out.push(ExtraPair {
+                    a: a as u32,
+                    b: b as u32,
+                    glued: false,
+                    code,
+                    pp: (sa * ns + sb) as u32,
+                });
+            }
+        }
+        for g in 0..st.glued.len() {
+            let (r, code) = min_image(ca, st.glued.x[g], lx, lz);
+            let c = ra + st.glued.radius[g] + skin;
+            if r.length_squared() < c * c {
+                let sg = st.glued.species[g] as usize;
+                out.push(ExtraPair {
+                    a: a as u32,
+                    b: g as u32,
+                    glued: true,
+                    code,
+                    pp: (sa * ns + sg) as u32,
+                });
+            }
+        }
+    }
+}
+
+/// A sphere–wall candidate: mobile slot `a` against wall `wall`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct WallPair {
+    pub a: u32,
+    pub wall: u32,
+}
+
+/// Sphere–wall candidates: particles on the wall's side closer than R + skin.
+pub fn build_walls(out: &mut Vec<WallPair>, st: &State, model: &Model, skin: f64) {
+    out.clear();
+    for (k, w) in model.walls.iter().enumerate() {
+        for a in 0..st.n() {
+            let h = st.x_ref[a].y - w.y;
+            let h = if w.up { h } else { -h };
+            if h > 0.0 && h < st.radius[a] + skin {
+                out.push(WallPair {
+                    a: a as u32,
+                    wall: k as u32,
+                });
+            }
+        }
+    }
+}

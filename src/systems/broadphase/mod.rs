@@ -1,0 +1,340 @@
+//! Broadphase: the cell grid, the Verlet lists with a skin and periodic images, the rebuild
+//! test, and the reordering of particles along the cell (Morton) order at every rebuild.
+//! Contact histories survive rebuilds (carried by particle id, [`history_stash`]).
+//!
+//! The lists are workspace: they are a deterministic function of the reference positions
+//! `State::x_ref` (and the particle order at the build), so a checkpoint can rebuild them
+//! exactly.
+
+pub mod cell_grid;
+pub mod history_stash;
+pub mod large;
+pub mod pair_list;
+
+use crate::scene::resolve::Model;
+use crate::scene::schema::Rebuild;
+use crate::state::{PermuteScratch, State, wrap_point};
+use cell_grid::CellGrid;
+use glam::DVec3;
+use history_stash::{HistoryStash, WALL_KEY};
+use large::{ExtraPair, WallPair, build_extra, build_walls};
+use pair_list::{J_MASK, SsList, shift_table};
+
+/// All neighbour lists and their bookkeeping.
+#[derive(Debug, Default)]
+pub struct Lists {
+    pub grid: CellGrid,
+    pub ss: SsList,
+    pub extra: Vec<ExtraPair>,
+    pub extra_hist: Vec<DVec3>,
+    pub walls: Vec<WallPair>,
+    pub wall_hist: Vec<DVec3>,
+    /// Image shift vectors by code.
+    pub shifts: [DVec3; 9],
+    pub skin: f64,
+    pub block: usize,
+    pub history: bool,
+    /// Rebuilds done so far.
+    pub rebuilds: u64,
+    /// Step of the last rebuild.
+    pub last_build_step: u64,
+    /// Whether the list has been built at all.
+    pub built: bool,
+    /// Per slot: whether the particle is near a glued sphere or a wall (then its absolute
+    /// displacement is bounded by the skin too).
+    near: Vec<bool>,
+    /// Common displacement of the MeanFlow test (the previous step's mean).
+    common: DVec3,
+    /// Vertical travel allowed to particles far from immobile objects [m].
+    margin: f64,
+    stash: HistoryStash,
+    perm: Vec<u32>,
+    counts: Vec<u32>,
+    scratch: PermuteScratch,
+}
+
+impl Lists {
+    pub fn new(model: &Model, history: bool) -> Lists {
+        Lists {
+            shifts: shift_table(model.lx, model.lz),
+            skin: model.skin,
+            block: model.block,
+            history,
+            margin: 2.0 * model.d_ref,
+            ..Default::default()
+        }
+    }
+
+    /// Neighbour-list entries per mobile particle (half list, all kinds).
+    pub fn entries_per_particle(&self, n: usize) -> f64 {
+        (self.ss.n_pairs() + self.extra.len() + self.walls.len()) as f64 / n.max(1) as f64
+    }
+
+    /// Stash every non-zero history by particle id.
+    fn stash_histories(&mut self, st: &State) {
+        self.stash.clear();
+        if !self.history || !self.built {
+            return;
+        }
+        let ss = &self.ss;
+        for i in 0..st.n_small.min(ss.start.len().saturating_sub(1)) {
+            for p in ss.start[i] as usize..ss.start[i + 1] as usize {
+                let h = ss.hist[p];
+                if h != DVec3::ZERO {
+                    let j = (ss.nbr[p] & J_MASK) as usize;
+                    self.stash.push_pair(st.id[i], st.id[j], h);
+                }
+            }
+        }
+        for (e, &h) in self.extra.iter().zip(&self.extra_hist) {
+            if h != DVec3::ZERO {
+                if e.glued {
+                    self.stash
+                        .push(st.id[e.a as usize], st.glued.id[e.b as usize], h);
+                } else {
+                    self.stash
+                        .push_pair(st.id[e.a as usize], st.id[e.b as usize], h);
+                }
+            }
+        }
+        for (w, &h) in self.walls.iter().zip(&self.wall_hist) {
+            if h != DVec3::ZERO {
+                self.stash.push(st.id[w.a as usize], WALL_KEY - w.wall, h);
+            }
+        }
+    }
+
+    /// Put stashed histories onto the new lists.
+    fn restore_histories(&mut self, st: &State) {
+        self.extra_hist.clear();
+        self.wall_hist.clear();
+        if !self.history {
+            return;
+        }
+        self.extra_hist.resize(self.extra.len(), DVec3::ZERO);
+        self.wall_hist.resize(self.walls.len(), DVec3::ZERO);
+        let n_ids = st.slot_of_id.len();
+        self.stash.finish(n_ids);
+        if self.stash.is_empty() {
+            return;
+        }
+        let ss = &mut self.ss;
+        for i in 0..st.n_small {
+            let idi = st.id[i];
+            for p in ss.start[i] as usize..ss.start[i + 1] as usize {
+                let j = (ss.nbr[p] & J_MASK) as usize;
+                ss.hist[p] = self.stash.get(idi, st.id[j]);
+            }
+        }
+        for (e, h) in self.extra.iter().zip(self.extra_hist.iter_mut()) {
+            let partner = if e.glued {
+                st.glued.id[e.b as usize]
+            } else {
+                st.id[e.b as usize]
+            };
+            *h = self.stash.get(st.id[e.a as usize], partner);
+        }
+        for (w, h) in self.walls.iter().zip(self.wall_hist.iter_mut()) {
+            *h = self.stash.get(st.id[w.a as usize], WALL_KEY - w.wall);
+        }
+    }
+
+    /// Rebuild everything from the current positions: wrap, sort along the cell order,
+    /// build the lists, carry the histories over.
+    pub fn rebuild(&mut self, st: &mut State, model: &Model) {
+        self.stash_histories(st);
+        for p in st.x.iter_mut() {
+            *p = wrap_point(*p, model.lx, model.lz);
+        }
+        self.build_from_current(st, model);
+        self.restore_histories(st);
+    }
+
+    /// Build the lists taking the current positions as reference (positions already wrapped):
+    /// sorts the small particles by cell. Histories are cleared.
+    fn build_from_current(&mut self, st: &mut State, model: &Model) {
+        let ns = st.n_small;
+        let (cut, max_layers) = self.cell_size(st, model);
+        self.grid
+            .resize(&st.x[..ns], model.lx, model.lz, cut, max_layers);
+        self.grid
+            .sort(&st.x[..ns], &mut self.perm, &mut self.counts);
+        st.permute_small(&self.perm, &mut self.scratch);
+        st.x_ref.clone_from(&st.x);
+        self.build_lists(st, model);
+    }
+
+    /// Build the lists from `st.x_ref` without reordering (the order must already be the
+    /// cell order of `x_ref`, as after a rebuild or a checkpoint restore).
+    pub fn build_lists(&mut self, st: &State, model: &Model) {
+        let ns = st.n_small;
+        let (cut, max_layers) = self.cell_size(st, model);
+        self.grid
+            .resize(&st.x_ref[..ns], model.lx, model.lz, cut, max_layers);
+        // cell_of in storage order (the order is the cell order already)
+        self.grid
+            .sort(&st.x_ref[..ns], &mut self.perm, &mut self.counts);
+        debug_assert!(self.perm.iter().enumerate().all(|(k, &p)| k == p as usize));
+        self.ss.build(
+            &self.grid,
+            &st.x_ref[..ns],
+            &st.radius[..ns],
+            self.skin,
+            model.lx,
+            model.lz,
+            self.block,
+            self.history,
+        );
+        build_extra(&mut self.extra, &self.grid, st, model, self.skin);
+        build_walls(&mut self.walls, st, model, self.skin);
+        self.extra_hist.clear();
+        self.wall_hist.clear();
+        if self.history {
+            self.extra_hist.resize(self.extra.len(), DVec3::ZERO);
+            self.wall_hist.resize(self.walls.len(), DVec3::ZERO);
+        }
+        self.mark_near(st, model);
+        self.common = DVec3::ZERO;
+        self.rebuilds += 1;
+        self.last_build_step = st.step;
+        self.built = true;
+    }
+
+    /// Cell size (the largest small–small cutoff plus the skin) and the cap on the number of
+    /// layers (four times the bed's layer count, plus 16).
+    fn cell_size(&self, st: &State, model: &Model) -> (f64, usize) {
+        let ns = st.n_small;
+        let cut = (st.radius[..ns].iter().copied().fold(0.0, f64::max) * 2.0).max(model.d_ref)
+            + self.skin;
+        let cols = ((model.lx / cut) as usize).max(1) * ((model.lz / cut) as usize).max(1);
+        (cut, 4 * ns / cols + 16)
+    }
+
+    /// The rebuild test's carried state (the lagged common displacement), for checkpoints.
+    pub fn criterion_state(&self) -> DVec3 {
+        self.common
+    }
+
+    fn mark_near(&mut self, st: &State, model: &Model) {
+        let mut hi = f64::NEG_INFINITY;
+        let mut lo = f64::INFINITY;
+        for g in 0..st.glued.len() {
+            hi = hi.max(st.glued.x[g].y + st.glued.radius[g]);
+            lo = lo.min(st.glued.x[g].y - st.glued.radius[g]);
+        }
+        for w in &model.walls {
+            if w.up {
+                hi = hi.max(w.y);
+                lo = f64::NEG_INFINITY;
+            } else {
+                lo = lo.min(w.y);
+                hi = f64::INFINITY;
+            }
+        }
+        let pad = self.margin + self.skin;
+        self.near.clear();
+        self.near.extend((0..st.n()).map(|a| {
+            let y = st.x_ref[a].y;
+            let r = st.radius[a];
+            !(y - r > hi + pad || y + r < lo - pad)
+        }));
+    }
+
+    /// Whether the list must be rebuilt before the next force evaluation. Exact: no
+    /// contact can be missed while this returns false.
+    ///
+    /// - `Displacement`: max |x − x_ref| > skin/2.
+    /// - `MeanFlow`: max |x − x_ref − c| > skin/2 with c the previous step's mean
+    ///   displacement (any common c bounds pair-distance changes by the skin), plus
+    ///   |x − x_ref| > skin for particles near glued spheres or walls (which do not move), plus
+    ///   a vertical travel above `margin` for the others (they could reach the base).
+    pub fn needs_rebuild(&mut self, st: &State, kind: Rebuild) -> bool {
+        if !self.built {
+            return true;
+        }
+        let half2 = 0.25 * self.skin * self.skin;
+        let n = st.n();
+        match kind {
+            Rebuild::Displacement => {
+                let mut m = 0.0f64;
+                for a in 0..n {
+                    m = m.max((st.x[a] - st.x_ref[a]).length_squared());
+                }
+                m > half2
+            }
+            Rebuild::MeanFlow => {
+                let c = self.common;
+                let mut sum = DVec3::ZERO;
+                let mut m = 0.0f64;
+                let mut ydev = 0.0f64;
+                for a in 0..n {
+                    let d = st.x[a] - st.x_ref[a];
+                    sum += d;
+                    m = m.max((d - c).length_squared());
+                    if self.near[a] {
+                        m = m.max(0.25 * d.length_squared());
+                    }
+                    ydev = ydev.max(d.y.abs());
+                }
+                self.common = sum / n.max(1) as f64;
+                m > half2 || ydev > self.margin
+            }
+        }
+    }
+
+    /// Every non-zero contact history as (owner id, partner key, ξ) — the state part of the
+    /// lists, for checkpoints. Partner keys as in [`history_stash`].
+    pub fn export_history(&mut self, st: &State) -> Vec<(u32, u32, DVec3)> {
+        let mut out = Vec::new();
+        if !self.history || !self.built {
+            return out;
+        }
+        let ss = &self.ss;
+        for i in 0..st.n_small {
+            for p in ss.start[i] as usize..ss.start[i + 1] as usize {
+                let h = ss.hist[p];
+                if h != DVec3::ZERO {
+                    out.push((st.id[i], st.id[(ss.nbr[p] & J_MASK) as usize], h));
+                }
+            }
+        }
+        for (e, &h) in self.extra.iter().zip(&self.extra_hist) {
+            if h != DVec3::ZERO {
+                let partner = if e.glued {
+                    st.glued.id[e.b as usize]
+                } else {
+                    st.id[e.b as usize]
+                };
+                out.push((st.id[e.a as usize], partner, h));
+            }
+        }
+        for (w, &h) in self.walls.iter().zip(&self.wall_hist) {
+            if h != DVec3::ZERO {
+                out.push((st.id[w.a as usize], WALL_KEY - w.wall, h));
+            }
+        }
+        out
+    }
+
+    /// Rebuild the lists from `st.x_ref` exactly as they were, then put the exported
+    /// histories back (checkpoint restore).
+    pub fn restore(
+        &mut self,
+        st: &State,
+        model: &Model,
+        history: &[(u32, u32, DVec3)],
+        rebuilds: u64,
+        last_build_step: u64,
+        common: DVec3,
+    ) {
+        self.build_lists(st, model);
+        self.common = common;
+        self.stash.clear();
+        for &(o, p, h) in history {
+            self.stash.push(o, p, h);
+        }
+        self.restore_histories(st);
+        self.rebuilds = rebuilds;
+        self.last_build_step = last_build_step;
+    }
+}

@@ -1,0 +1,8 @@
+//! The World: entities and their components, and how a scene builds them.
+
+pub mod base;
+pub mod build;
+pub mod components;
+pub mod packing;
+
+pub use build::{BuildError, build_world};
