@@ -1,0 +1,114 @@
+//! The `run` command end to end: the quick scene's smoke run and its profile snapshot,
+//! determinism (same seed → bit-identical thermo.csv; 1 and 2 threads alike).
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn bin() -> &'static str {
+    env!("CARGO_BIN_EXE_granlift")
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let p = std::env::temp_dir().join(format!("granlift-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&p);
+    p
+}
+
+fn run(scene: &str, out: &Path, extra: &[&str]) -> std::process::Output {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let o = Command::new(bin())
+        .current_dir(root)
+        .args(["run", scene, "--quiet", "--out"])
+        .arg(out)
+        .args(extra)
+        .output()
+        .expect("granlift runs");
+    assert!(
+        o.status.success(),
+        "run failed: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    o
+}
+
+fn summary(out: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap()
+}
+
+/// The quick scene (2,000 particles, 0.6 s): finite energies, no particle lost, overlaps
+/// bounded (0.05 d: the settling impacts are below 1.5 m/s, whose Hertz overlap is 0.03 d),
+/// and a snapshot of its time-averaged profiles.
+#[test]
+fn quick_scene_smoke_run_and_profile_snapshot() {
+    let out = tmp("quick");
+    run("scenes/quick.ron", &out, &["--threads", "1"]);
+    let s = summary(&out);
+    assert_eq!(s["mobile_particles"], 2000);
+    assert_eq!(s["steps"], 60000);
+    let ke = s["kinetic_energy_j"].as_f64().unwrap();
+    assert!(ke.is_finite() && ke > 0.0);
+    let ov = s["max_overlap_over_d"].as_f64().unwrap();
+    assert!(ov > 0.0 && ov < 0.05, "max overlap {ov}");
+    let phi = s["phi_bulk"].as_f64().unwrap();
+    assert!((0.5..0.65).contains(&phi), "bulk φ {phi}");
+    for f in [
+        "scene.ron",
+        "thermo.csv",
+        "profiles.csv",
+        "summary.json",
+        "checkpoint.bin",
+    ] {
+        assert!(out.join(f).exists(), "{f} written");
+    }
+    // snapshot: φ to 3 decimals, u_x to 1 mm/s, weight to 1 Pa (the meaningful digits of a
+    // 0.2 s average over 2,000 particles)
+    let text = std::fs::read_to_string(out.join("profiles.csv")).unwrap();
+    let mut rows = String::new();
+    for line in text.lines().filter(|l| !l.starts_with('#')).skip(1) {
+        let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        if v[1] < 0.005 {
+            continue;
+        }
+        rows += &format!("{:7.4} {:6.3} {:7.3} {:6.0}\n", v[0], v[1], v[2], v[3]);
+    }
+    insta::with_settings!({snapshot_path => "../snapshots", prepend_module_to_snapshot => false}, {
+        insta::assert_snapshot!("quick_profiles", rows);
+    });
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+/// Same scene and seed: bit-identical thermo.csv, and the same with 2 threads.
+#[test]
+fn same_seed_gives_identical_thermo_for_any_thread_count() {
+    let (a, b, c) = (tmp("det-a"), tmp("det-b"), tmp("det-c"));
+    let args = ["--duration", "0.1"];
+    run(
+        "scenes/quick.ron",
+        &a,
+        &[&args[..], &["--threads", "1"]].concat(),
+    );
+    run(
+        "scenes/quick.ron",
+        &b,
+        &[&args[..], &["--threads", "1"]].concat(),
+    );
+    run(
+        "scenes/quick.ron",
+        &c,
+        &[&args[..], &["--threads", "2"]].concat(),
+    );
+    let ta = std::fs::read(a.join("thermo.csv")).unwrap();
+    assert_eq!(
+        ta,
+        std::fs::read(b.join("thermo.csv")).unwrap(),
+        "two runs, same seed"
+    );
+    assert_eq!(
+        ta,
+        std::fs::read(c.join("thermo.csv")).unwrap(),
+        "1 vs 2 threads"
+    );
+    for d in [a, b, c] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}

@@ -1,0 +1,47 @@
+//! Helpers shared by the physics tests.
+#![allow(dead_code)]
+
+use glam::DVec3;
+use granlift::scene::{self, Scene};
+use granlift::sim::Sim;
+use std::path::Path;
+
+/// Table 1 of the paper as a RON contact block.
+pub const TABLE1: &str = "Contact(normal: Hertz(k_n: 6.41e4), damping: Eq8(gamma_n: 23.01), \
+    tangential: Eq9History(k_t: 18314.285714285714, gamma_t: 11.505, mu: 0.5))";
+
+/// Parse and validate a scene given as RON text; panics with the rendered error.
+pub fn scene(text: &str) -> Scene {
+    match scene::load_text(Path::new("<test>"), text.to_string()) {
+        Ok((s, _, _)) => s,
+        Err(e) => panic!("{:?}", miette::Report::new(e)),
+    }
+}
+
+/// Build a simulation (initial forces computed).
+pub fn sim(text: &str) -> Sim {
+    Sim::new(scene(text)).expect("scene builds")
+}
+
+/// Slot of a mobile particle id.
+pub fn slot(sim: &Sim, id: u32) -> usize {
+    sim.state.slot_of_id[id as usize] as usize
+}
+
+/// Position, velocity, angular velocity of a mobile particle id.
+pub fn body(sim: &Sim, id: u32) -> (DVec3, DVec3, DVec3) {
+    let s = slot(sim, id);
+    (sim.state.x[s], sim.state.v[s], sim.state.w[s])
+}
+
+/// The reference numbers computed independently of granlift (copied from
+/// `../shared/reference/` into `tests/reference/` so a clean checkout has them).
+pub fn reference(name: &str) -> serde_json::Value {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests")
+        .join("reference")
+        .join(name);
+    let text =
+        std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("cannot read {}: {e}", p.display()));
+    serde_json::from_str(&text).expect("reference JSON")
+}

@@ -1,0 +1,106 @@
+//! Invariants, over random configurations (proptest):
+//! - Newton's third law: in a periodic box without gravity or walls the contact forces sum
+//!   to zero, and the total momentum stays constant over many steps.
+//! - Periodic images: a pair straddling the x or z boundary gets the same force and torques
+//!   as the same pair shifted inside the box.
+//!
+//! Tolerances are rounding: forces are summed from O(100) terms of similar size, so the sum
+//! is zero to ~1e-13 of Σ|F|; positions near the boundary carry 1 ulp of the box length
+//! (~1e-18 m) against overlaps of ≥ 1e-6 m, so forces agree to ~1e-10 relative.
+
+mod common;
+use common::*;
+use glam::DVec3;
+use proptest::prelude::*;
+
+fn gas_scene(parts: &[(f64, f64, f64, f64, f64, f64, f64, f64, f64)], large: bool) -> String {
+    let mut ps = String::new();
+    for (k, p) in parts.iter().enumerate() {
+        let sp = if large && k == 0 { "big" } else { "bed" };
+        ps += &format!(
+            "Particle(species: \"{sp}\", position: ({:e}, {:e}, {:e}), velocity: ({:e}, {:e}, {:e}), omega: ({:e}, {:e}, {:e})),",
+            p.0, p.1, p.2, p.3, p.4, p.5, p.6, p.7, p.8
+        );
+    }
+    format!(
+        "Scene(name: \"gas\", domain: Domain(lx: 0.03, lz: 0.03), gravity: Gravity(g: 0.0, theta_deg: 0.0),
+         species: [Species(name: \"bed\", diameter: 0.005, density: 2500.0), Species(name: \"big\", diameter: 0.012, density: 2500.0)],
+         contact: {TABLE1}, particles: [{ps}],
+         time: Time(dt: 1e-6, duration: 1.0), neighbour: Neighbour(skin: 0.002, block: 64))"
+    )
+}
+
+fn momentum(s: &granlift::sim::Sim) -> (DVec3, f64) {
+    let mut p = DVec3::ZERO;
+    let mut scale = 0.0;
+    for a in 0..s.state.n() {
+        let m = s.model.species[s.state.species[a] as usize].mass;
+        p += s.state.v[a] * m;
+        scale += m * s.state.v[a].length();
+    }
+    (p, scale)
+}
+
+prop_compose! {
+    fn particle()(x in 0.0..0.03f64, y in 0.0..0.02f64, z in 0.0..0.03f64,
+                  vx in -1.0..1.0f64, vy in -1.0..1.0f64, vz in -1.0..1.0f64,
+                  wx in -200.0..200.0f64, wy in -200.0..200.0f64, wz in -200.0..200.0f64)
+                 -> (f64, f64, f64, f64, f64, f64, f64, f64, f64) {
+        (x, y, z, vx, vy, vz, wx, wy, wz)
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 24, .. ProptestConfig::default() })]
+
+    #[test]
+    fn forces_sum_to_zero_and_momentum_is_conserved(parts in proptest::collection::vec(particle(), 60..120), large in any::<bool>()) {
+        let mut s = sim(&gas_scene(&parts, large));
+        let mut sum = DVec3::ZERO;
+        let mut mag = 0.0;
+        for a in 0..s.state.n() {
+            sum += s.state.f[a];
+            mag += s.state.f[a].length();
+        }
+        prop_assert!(sum.length() <= 1e-13 * mag.max(1e-30), "ΣF = {sum:?}, Σ|F| = {mag}");
+        let (p0, scale) = momentum(&s);
+        for _ in 0..200 {
+            s.step(false);
+        }
+        let (p1, _) = momentum(&s);
+        prop_assert!((p1 - p0).length() <= 1e-12 * scale, "P0 = {p0:?}, P1 = {p1:?}");
+    }
+
+    #[test]
+    fn a_pair_across_the_boundary_feels_the_same_force(
+        dx in -0.0049..0.0049f64, dy in -0.0049..0.0049f64, dz in -0.0049..0.0049f64,
+        vx in -1.0..1.0f64, vz in -1.0..1.0f64, w in -100.0..100.0f64,
+        across_x in any::<bool>(), steps in 1usize..30,
+    ) {
+        let d = DVec3::new(dx, dy, dz);
+        prop_assume!(d.length() > 0.003 && d.length() < 0.0049);
+        let run = |centre: DVec3| {
+            let a = centre - d * 0.5;
+            let b = centre + d * 0.5;
+            let wrap = |v: f64| v.rem_euclid(0.03);
+            let parts = vec![
+                (wrap(a.x), a.y, wrap(a.z), vx, 0.0, vz, 0.0, w, 0.0),
+                (wrap(b.x), b.y, wrap(b.z), -vx, 0.0, -vz, w, 0.0, -w),
+            ];
+            let mut s = sim(&gas_scene(&parts, false));
+            for _ in 0..steps {
+                s.step(false);
+            }
+            let (f0, f1) = (s.state.f[slot(&s, 0)], s.state.f[slot(&s, 1)]);
+            let (t0, t1) = (s.state.t[slot(&s, 0)], s.state.t[slot(&s, 1)]);
+            (f0, f1, t0, t1)
+        };
+        let edge = if across_x { DVec3::new(0.0, 0.01, 0.015) } else { DVec3::new(0.015, 0.01, 0.0) };
+        let inside = DVec3::new(0.015, 0.01, 0.015);
+        let (e, i) = (run(edge), run(inside));
+        let scale = i.0.length().max(i.2.length()).max(1e-12);
+        for (p, q) in [(e.0, i.0), (e.1, i.1), (e.2, i.2), (e.3, i.3)] {
+            prop_assert!((p - q).length() <= 1e-8 * scale, "edge {p:?} vs inside {q:?}");
+        }
+    }
+}
