@@ -5,6 +5,10 @@
 //! arrays ([`state`]) and stepped by the ordered systems of [`schedule`]. Probes observe the
 //! state at their cadences; outputs are written atomically ([`output`]).
 
+// Scene errors carry the source text for rendering; they are rare, so their size does not
+// matter. `!(x > 0.0)` is used on purpose in validation: it also rejects NaN.
+#![allow(clippy::result_large_err, clippy::neg_cmp_op_on_partial_ord)]
+
 pub mod app;
 pub mod output;
 pub mod probe;

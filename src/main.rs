@@ -44,9 +44,28 @@ enum Command {
     },
     /// Validate a scene and print its derived numbers; runs nothing.
     Check { scene: PathBuf },
+    /// Particle-steps per second on a developed state, with a breakdown by system.
+    Bench {
+        scene: PathBuf,
+        /// Timed steps.
+        #[arg(long, default_value_t = 2000)]
+        steps: u64,
+        /// Worker threads.
+        #[arg(long, default_value_t = 1)]
+        threads: usize,
+        /// A run folder (or checkpoint file) of this scene to start from.
+        #[arg(long)]
+        from: Option<PathBuf>,
+        /// Untimed warm-up before the timed steps [s of simulated time].
+        #[arg(long, default_value_t = 0.0)]
+        warmup: f64,
+        /// Print one JSON object instead of the table.
+        #[arg(long)]
+        json: bool,
+    },
 }
 
-fn load(path: &PathBuf) -> Result<(scene::Scene, Vec<String>), ExitCode> {
+fn load(path: &std::path::Path) -> Result<(scene::Scene, Vec<String>), ExitCode> {
     match scene::load(path) {
         Ok((s, _, w)) => Ok((s, w)),
         Err(e) => {
@@ -66,6 +85,44 @@ fn main() -> ExitCode {
             };
             print!("{}", check::report(&s, &warnings));
             ExitCode::SUCCESS
+        }
+        Command::Bench {
+            scene,
+            steps,
+            threads,
+            from,
+            warmup,
+            json,
+        } => {
+            let (s, _) = match load(&scene) {
+                Ok(x) => x,
+                Err(c) => return c,
+            };
+            let pool = match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
+                Ok(p) => p,
+                Err(e) => {
+                    eprintln!("error: cannot start {threads} threads: {e}");
+                    return ExitCode::from(1);
+                }
+            };
+            let res = pool.install(|| {
+                let mut sim = granlift::app::bench::prepare(&s, from.as_deref(), warmup)?;
+                Ok::<_, String>(granlift::app::bench::bench(&mut sim, steps))
+            });
+            match res {
+                Ok(r) => {
+                    if json {
+                        println!("{}", serde_json::to_string(&r).unwrap_or_default());
+                    } else {
+                        print!("{}", granlift::app::bench::report(&r));
+                    }
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    ExitCode::from(1)
+                }
+            }
         }
         Command::Run {
             scene,

@@ -143,7 +143,7 @@ impl State {
     /// `scratch` is reused between calls.
     pub fn permute_small(&mut self, perm: &[u32], scratch: &mut PermuteScratch) {
         debug_assert_eq!(perm.len(), self.n_small);
-        fn apply<T: Copy>(v: &mut Vec<T>, perm: &[u32], tmp: &mut Vec<T>) {
+        fn apply<T: Copy>(v: &mut [T], perm: &[u32], tmp: &mut Vec<T>) {
             tmp.clear();
             tmp.extend(perm.iter().map(|&p| v[p as usize]));
             v[..perm.len()].copy_from_slice(tmp);

@@ -13,7 +13,10 @@ use common::*;
 use glam::DVec3;
 use proptest::prelude::*;
 
-fn gas_scene(parts: &[(f64, f64, f64, f64, f64, f64, f64, f64, f64)], large: bool) -> String {
+/// Position, velocity and angular velocity components of one particle.
+type P9 = (f64, f64, f64, f64, f64, f64, f64, f64, f64);
+
+fn gas_scene(parts: &[P9], large: bool) -> String {
     let mut ps = String::new();
     for (k, p) in parts.iter().enumerate() {
         let sp = if large && k == 0 { "big" } else { "bed" };
@@ -45,7 +48,7 @@ prop_compose! {
     fn particle()(x in 0.0..0.03f64, y in 0.0..0.02f64, z in 0.0..0.03f64,
                   vx in -1.0..1.0f64, vy in -1.0..1.0f64, vz in -1.0..1.0f64,
                   wx in -200.0..200.0f64, wy in -200.0..200.0f64, wz in -200.0..200.0f64)
-                 -> (f64, f64, f64, f64, f64, f64, f64, f64, f64) {
+                 -> P9 {
         (x, y, z, vx, vy, vz, wx, wy, wz)
     }
 }

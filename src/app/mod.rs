@@ -1,5 +1,6 @@
 //! The commands of the CLI, as library functions (`main.rs` only parses arguments).
 
+pub mod bench;
 pub mod check;
 pub mod run;
 pub mod scene_diff;

@@ -255,7 +255,7 @@ impl Runner<'_> {
             let (ov, _) = self.sim.forces.max_overlap();
             self.obs.max_overlap = self.obs.max_overlap.max(ov);
         }
-        if step % sc.output.thermo_every == 0 {
+        if step.is_multiple_of(sc.output.thermo_every) {
             let row = thermo_row(&self.sim);
             self.streams
                 .thermo
@@ -263,7 +263,7 @@ impl Runner<'_> {
                 .map_err(io("writing thermo.csv"))?;
         }
         if let Some(t) = self.streams.tether.as_mut()
-            && step % sc.output.tether_every == 0
+            && step.is_multiple_of(sc.output.tether_every)
             && let Some(s) = self.sim.intruder_slot()
         {
             let y = self.sim.state.x[s].y;
@@ -275,7 +275,7 @@ impl Runner<'_> {
             .map_err(io("writing tether.csv"))?;
         }
         if step >= self.profile_start {
-            if self.sim.tethers.first().is_some() {
+            if !self.sim.tethers.is_empty() {
                 if self.obs.spring_n == 0 {
                     self.obs.spring_t[0] = self.sim.time();
                 }
@@ -283,7 +283,7 @@ impl Runner<'_> {
                 self.obs.spring_n += 1;
                 self.obs.spring_t[1] = self.sim.time();
             }
-            if step % sc.output.profiles.every == 0 {
+            if step.is_multiple_of(sc.output.profiles.every) {
                 let gy = self.sim.model.gravity_at(step).y;
                 if self.obs.slab.is_none() {
                     self.obs.slab = Some(SlabAccumulator::for_state(
@@ -559,11 +559,12 @@ impl Runner<'_> {
         let watch_every = sc.watchdog.every;
         while self.sim.state.step < total {
             let next = self.sim.state.step + 1;
-            let diag = next % sc.output.thermo_every == 0 || next % watch_every == 0;
+            let diag =
+                next.is_multiple_of(sc.output.thermo_every) || next.is_multiple_of(watch_every);
             self.sim.step(diag);
             session_steps += 1;
             let t_obs = Instant::now();
-            if next % watch_every == 0
+            if next.is_multiple_of(watch_every)
                 && let Err(d) =
                     watchdog::check(&sc, &self.sim.model, &self.sim.state, &self.sim.forces)
             {
@@ -578,7 +579,7 @@ impl Runner<'_> {
             }
             self.observe(diag)?;
             self.sim.timers.add("output", t_obs.elapsed());
-            if next % 200 == 0 {
+            if next.is_multiple_of(200) {
                 progress.update(next, self.sim.time(), t_end, "");
             }
             let interrupted = self.interrupt.load(Ordering::Relaxed)

@@ -35,9 +35,9 @@ fn normal_force(law: &LawSpec, p: &PairParams, delta: f64, ddelta: f64) -> f64 {
     (el + c * ddelta).max(p.fn_min)
 }
 
-/// Integrate m* δ'' = −F_n(δ, δ') from δ = 0, δ' = v0 (RK4, about 20,000 steps per
+/// Integrate m* δ'' = −F_n(δ, δ') from δ = 0, δ' = v0 (RK4, about 160,000 steps per
 /// contact) until δ returns to zero. The reference values in
-/// `../shared/reference/contact_reference.json` are reproduced to ~1e-8.
+/// `../shared/reference/contact_reference.json` are reproduced to ~2e-8 in e.
 pub fn binary_collision(law: &LawSpec, p: &PairParams, mstar: f64, v0: f64) -> Collision {
     let tau = match law.normal {
         NormalKind::Hertz => {
@@ -46,7 +46,7 @@ pub fn binary_collision(law: &LawSpec, p: &PairParams, mstar: f64, v0: f64) -> C
         }
         NormalKind::Hooke => (mstar / p.kn).sqrt(),
     };
-    let h = tau / 6000.0;
+    let h = tau / 50000.0;
     let acc = |d: f64, dd: f64| -normal_force(law, p, d, dd) / mstar;
     let (mut d, mut dd, mut t, mut dmax) = (0.0f64, v0, 0.0f64, 0.0f64);
     for _ in 0..10_000_000 {
@@ -278,7 +278,8 @@ mod tests {
     #[test]
     fn table1_bed_bed_collision_matches_reference() {
         // contact_reference.json, bed-bed reading A at 1 m/s: e = 0.8800343807891734,
-        // t_c = 3.1305755587e-4 s, δmax = 9.984278794e-5 m. RK4 at t_c/20000 is exact to ~1e-9.
+        // t_c = 3.1305755587e-4 s, δmax = 9.984278794e-5 m. RK4 at τ/50000 reproduces e to
+        // 2e-8 (the (δ)^(1/4) damping is not smooth at the touch) and t_c to 1e-12 s.
         let law = LawSpec {
             normal: NormalKind::Hertz,
             damping: DampingKind::Eq8,
@@ -295,9 +296,9 @@ mod tests {
             ..Default::default()
         };
         let c = binary_collision(&law, &p, mstar, 1.0);
-        assert!((c.e - 0.8800343807891734).abs() < 1e-7, "e = {}", c.e);
+        assert!((c.e - 0.8800343807891734).abs() < 5e-8, "e = {}", c.e);
         assert!(
-            (c.t_c - 3.1305755587119954e-4).abs() < 1e-9,
+            (c.t_c - 3.1305755587119954e-4).abs() < 1e-11,
             "t_c = {}",
             c.t_c
         );

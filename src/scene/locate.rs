@@ -59,8 +59,8 @@ fn mask(b: &[u8]) -> Vec<u8> {
                 }
                 i += 1;
             }
-            for k in i..(i + 2).min(b.len()) {
-                out[k] = b' ';
+            for c in &mut out[i..(i + 2).min(b.len())] {
+                *c = b' ';
             }
             i += 2;
         } else if b[i] == b'"' {

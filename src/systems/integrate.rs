@@ -14,6 +14,20 @@ use crate::state::State;
 use glam::DVec3;
 use rayon::prelude::*;
 
+/// (x, v, ω), (F, τ), species of one particle, as zipped by the kick–drift loop.
+type KickDriftItem<'a> = (
+    (
+        ((&'a mut DVec3, &'a mut DVec3), &'a mut DVec3),
+        (&'a DVec3, &'a DVec3),
+    ),
+    &'a u8,
+);
+/// (v, ω), (F, τ), species of one particle, as zipped by the kick loop.
+type KickItem<'a> = (
+    ((&'a mut DVec3, &'a mut DVec3), (&'a DVec3, &'a DVec3)),
+    &'a u8,
+);
+
 fn per_species(model: &Model) -> (&[f64], &[f64]) {
     (&model.sp_inv_mass, &model.sp_inv_inertia)
 }
@@ -23,10 +37,7 @@ pub fn kick_drift(st: &mut State, model: &Model) {
     let (im, ii) = per_species(model);
     let h = 0.5 * model.dt;
     let dt = model.dt;
-    let body = |((((x, v), w), (f, t)), s): (
-        (((&mut DVec3, &mut DVec3), &mut DVec3), (&DVec3, &DVec3)),
-        &u8,
-    )| {
+    let body = |((((x, v), w), (f, t)), s): KickDriftItem| {
         let s = *s as usize;
         *v += *f * (im[s] * h);
         *w += *t * (ii[s] * h);
@@ -54,7 +65,7 @@ pub fn kick_drift(st: &mut State, model: &Model) {
 pub fn kick(st: &mut State, model: &Model) {
     let (im, ii) = per_species(model);
     let h = 0.5 * model.dt;
-    let body = |(((v, w), (f, t)), s): (((&mut DVec3, &mut DVec3), (&DVec3, &DVec3)), &u8)| {
+    let body = |(((v, w), (f, t)), s): KickItem| {
         let s = *s as usize;
         *v += *f * (im[s] * h);
         *w += *t * (ii[s] * h);

@@ -185,12 +185,10 @@ impl SsList {
         let mut fill = self.gather_start.clone();
         for i in 0..n {
             let p0 = (self.start[i] + self.nin[i]) as usize;
-            let mut slot = self.cross_start[i];
-            for p in p0..self.start[i + 1] as usize {
+            for (k, p) in (p0..self.start[i + 1] as usize).enumerate() {
                 let j = (self.nbr[p] & J_MASK) as usize;
-                self.gather_slot[fill[j] as usize] = slot;
+                self.gather_slot[fill[j] as usize] = self.cross_start[i] + k as u32;
                 fill[j] += 1;
-                slot += 1;
             }
         }
         self.cross_f.clear();

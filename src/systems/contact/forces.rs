@@ -11,7 +11,7 @@
 //! With `diag` the pass also counts contacts, finds the largest overlap and records every
 //! contact's force and branch vector for the coarse-graining probes.
 
-use super::kernel::{PairOut, pair_force};
+use super::kernel::pair_force;
 use super::params::PairParams;
 use super::traits::{Law, Tangential};
 use crate::scene::resolve::Model;
@@ -131,93 +131,312 @@ struct Ctx<'a> {
     diag: bool,
 }
 
-/// Evaluate one small–small block: slots `[i0, i1)`, whose forces are `f`, `t` (offset i0),
-/// histories `hist` (offset p0), cross slots `xf`, `xt` (offset c0).
-#[allow(clippy::too_many_arguments)]
-#[inline(never)]
-fn small_block<L: Law>(
-    c: &Ctx,
-    start: &[u32],
-    nin: &[u32],
-    nbr: &[u32],
-    cross_start: &[u32],
+/// Contacts per batch: the kernel runs over 8 lanes at a time (one AVX-512 register of f64).
+const LANES: usize = 8;
+
+/// One batch of contacts in structure-of-arrays form.
+#[derive(Clone, Copy)]
+struct Batch {
+    n: usize,
+    i: [u32; LANES],
+    j: [u32; LANES],
+    p: [u32; LANES],
+    /// Cross slot (offset within the block), or `u32::MAX` for an in-block partner.
+    slot: [u32; LANES],
+    rx: [f64; LANES],
+    ry: [f64; LANES],
+    rz: [f64; LANES],
+    r2: [f64; LANES],
+    rs: [f64; LANES],
+    dvx: [f64; LANES],
+    dvy: [f64; LANES],
+    dvz: [f64; LANES],
+    rwx: [f64; LANES],
+    rwy: [f64; LANES],
+    rwz: [f64; LANES],
+    hx: [f64; LANES],
+    hy: [f64; LANES],
+    hz: [f64; LANES],
+    /// Pair-type index into `Ctx::pair`.
+    pt: [u32; LANES],
+    fx: [f64; LANES],
+    fy: [f64; LANES],
+    fz: [f64; LANES],
+    cx: [f64; LANES],
+    cy: [f64; LANES],
+    cz: [f64; LANES],
+}
+
+impl Batch {
+    fn new() -> Self {
+        let z = [0.0; LANES];
+        Batch {
+            n: 0,
+            i: [0; LANES],
+            j: [0; LANES],
+            p: [0; LANES],
+            slot: [u32::MAX; LANES],
+            rx: [1.0; LANES],
+            ry: z,
+            rz: z,
+            r2: [1.0; LANES],
+            rs: [2.0; LANES],
+            dvx: z,
+            dvy: z,
+            dvz: z,
+            rwx: z,
+            rwy: z,
+            rwz: z,
+            hx: z,
+            hy: z,
+            hz: z,
+            pt: [0; LANES],
+            fx: z,
+            fy: z,
+            fz: z,
+            cx: z,
+            cy: z,
+            cz: z,
+        }
+    }
+}
+
+/// The kernel over all lanes of a batch (unused lanes hold harmless padding). Inlined into
+/// the per-ISA block functions, where the lane loop vectorises.
+#[inline(always)]
+fn kernel_lanes<L: Law, const UNIFORM: bool>(b: &mut Batch, pair: &[PairParams], dt: f64) {
+    let p0 = pair[b.pt[0] as usize];
+    for l in 0..LANES {
+        let pp = if UNIFORM { p0 } else { pair[b.pt[l] as usize] };
+        let r = DVec3::new(b.rx[l], b.ry[l], b.rz[l]);
+        let dist = b.r2[l].sqrt();
+        let delta = b.rs[l] - dist;
+        let mut h = DVec3::new(b.hx[l], b.hy[l], b.hz[l]);
+        let o = pair_force::<L>(
+            &pp,
+            r,
+            dist,
+            delta,
+            DVec3::new(b.dvx[l], b.dvy[l], b.dvz[l]),
+            DVec3::new(b.rwx[l], b.rwy[l], b.rwz[l]),
+            &mut h,
+            dt,
+        );
+        b.fx[l] = o.f.x;
+        b.fy[l] = o.f.y;
+        b.fz[l] = o.f.z;
+        b.cx[l] = o.c.x;
+        b.cy[l] = o.c.y;
+        b.cz[l] = o.c.z;
+        b.hx[l] = h.x;
+        b.hy[l] = h.y;
+        b.hz[l] = h.z;
+    }
+}
+
+/// Mutable outputs of one block.
+struct BlockOut<'a> {
     i0: usize,
-    i1: usize,
-    f: &mut [DVec3],
-    t: &mut [DVec3],
-    hist: &mut [DVec3],
-    xf: &mut [DVec3],
-    xt: &mut [DVec3],
-    diag: &mut Diag,
-) {
-    let p0 = start[i0] as usize;
-    let c0 = cross_start[i0] as usize;
-    let mut dummy = DVec3::ZERO;
+    p0: usize,
+    f: &'a mut [DVec3],
+    t: &'a mut [DVec3],
+    hist: &'a mut [DVec3],
+    xf: &'a mut [DVec3],
+    xt: &'a mut [DVec3],
+    diag: &'a mut Diag,
+}
+
+/// Compute a batch and add its forces in contact order (the order of the list, whatever
+/// the batching, so the sums do not depend on it).
+#[inline(always)]
+fn flush<L: Law>(b: &mut Batch, c: &Ctx, o: &mut BlockOut) {
     let history = <L::T as Tangential>::HISTORY;
+    for l in 0..b.n {
+        let (i, j) = (b.i[l] as usize, b.j[l] as usize);
+        let dv = c.v[i] - c.v[j];
+        let rw = c.w[i] * c.radius[i] + c.w[j] * c.radius[j];
+        b.dvx[l] = dv.x;
+        b.dvy[l] = dv.y;
+        b.dvz[l] = dv.z;
+        b.rwx[l] = rw.x;
+        b.rwy[l] = rw.y;
+        b.rwz[l] = rw.z;
+        if history {
+            let h = o.hist[b.p[l] as usize - o.p0];
+            b.hx[l] = h.x;
+            b.hy[l] = h.y;
+            b.hz[l] = h.z;
+        }
+        b.pt[l] = (c.species[i] as usize * c.ns + c.species[j] as usize) as u32;
+    }
+    for l in b.n..LANES {
+        b.pt[l] = b.pt[0];
+    }
+    if b.pt.iter().all(|&t| t == b.pt[0]) {
+        kernel_lanes::<L, true>(b, c.pair, c.dt);
+    } else {
+        kernel_lanes::<L, false>(b, c.pair, c.dt);
+    }
+    // runs of the same i are summed in registers and added once
+    let mut cur = b.i[0] as usize;
+    let mut fi = DVec3::ZERO;
+    let mut ti = DVec3::ZERO;
+    for l in 0..b.n {
+        let (i, j) = (b.i[l] as usize, b.j[l] as usize);
+        if i != cur {
+            o.f[cur - o.i0] += fi;
+            o.t[cur - o.i0] += ti;
+            fi = DVec3::ZERO;
+            ti = DVec3::ZERO;
+            cur = i;
+        }
+        let fo = DVec3::new(b.fx[l], b.fy[l], b.fz[l]);
+        let co = DVec3::new(b.cx[l], b.cy[l], b.cz[l]);
+        let (ri, rj) = (c.radius[i], c.radius[j]);
+        fi += fo;
+        ti -= co * ri;
+        if b.slot[l] == u32::MAX {
+            o.f[j - o.i0] -= fo;
+            o.t[j - o.i0] -= co * rj;
+        } else {
+            o.xf[b.slot[l] as usize] = fo;
+            o.xt[b.slot[l] as usize] = -(co * rj);
+        }
+        if history {
+            o.hist[b.p[l] as usize - o.p0] = DVec3::new(b.hx[l], b.hy[l], b.hz[l]);
+        }
+        if c.diag {
+            let r = DVec3::new(b.rx[l], b.ry[l], b.rz[l]);
+            let delta = b.rs[l] - b.r2[l].sqrt();
+            o.diag.note(
+                i as u32,
+                j as u32,
+                PartnerKind::Mobile,
+                delta / (2.0 * ri.min(rj)),
+                fo,
+                r,
+            );
+        }
+    }
+    if b.n > 0 {
+        o.f[cur - o.i0] += fi;
+        o.t[cur - o.i0] += ti;
+    }
+    b.n = 0;
+}
+
+/// Evaluate one small–small block: slots `[i0, i1)`.
+#[inline(always)]
+fn small_block_impl<L: Law>(c: &Ctx, ss: &SsRefs, i0: usize, i1: usize, o: &mut BlockOut) {
+    let history = <L::T as Tangential>::HISTORY;
+    let c0 = ss.cross_start[i0] as usize;
+    let mut b = Batch::new();
+    // cross shares of open pairs are zero; contacts overwrite theirs
+    o.xf.fill(DVec3::ZERO);
+    o.xt.fill(DVec3::ZERO);
     for i in i0..i1 {
         let xi = c.x[i];
-        let vi = c.v[i];
         let ri = c.radius[i];
-        let rwi = c.w[i] * ri;
-        let row = c.species[i] as usize * c.ns;
-        let mut fi = DVec3::ZERO;
-        let mut ti = DVec3::ZERO;
-        let pa = start[i] as usize;
-        let pm = pa + nin[i] as usize;
-        let pb = start[i + 1] as usize;
-        let mut slot = cross_start[i] as usize - c0;
+        let pa = ss.start[i] as usize;
+        let pm = pa + ss.nin[i] as usize;
+        let pb = ss.start[i + 1] as usize;
+        let mut slot = ss.cross_start[i] as usize - c0;
+        // branch-free scan: every entry is written into the next free lane, which only
+        // advances for a contact; an open pair's history is cleared (a contact's is read and
+        // rewritten by the flush, which comes later)
         for p in pa..pb {
-            let e = nbr[p];
+            let e = ss.nbr[p];
             let j = (e & J_MASK) as usize;
             let r = xi - c.x[j] - c.shifts[(e >> 28) as usize];
-            let rj = c.radius[j];
-            let rs = ri + rj;
+            let rs = ri + c.radius[j];
             let r2 = r.length_squared();
-            let h = if history {
-                &mut hist[p - p0]
-            } else {
-                &mut dummy
-            };
-            if r2 >= rs * rs {
-                if history {
-                    *h = DVec3::ZERO;
-                }
-                if p >= pm {
-                    xf[slot] = DVec3::ZERO;
-                    xt[slot] = DVec3::ZERO;
-                    slot += 1;
-                }
-                continue;
+            let touching = r2 < rs * rs;
+            let cross = p >= pm;
+            if history {
+                let h = o.hist[p - o.p0];
+                o.hist[p - o.p0] = if touching { h } else { DVec3::ZERO };
             }
-            let dist = r2.sqrt();
-            let delta = rs - dist;
-            let pp = &c.pair[row + c.species[j] as usize];
-            let o: PairOut =
-                pair_force::<L>(pp, r, dist, delta, vi - c.v[j], rwi + c.w[j] * rj, h, c.dt);
-            fi += o.f;
-            ti -= o.c * ri;
-            if p < pm {
-                f[j - i0] -= o.f;
-                t[j - i0] -= o.c * rj;
-            } else {
-                xf[slot] = o.f;
-                xt[slot] = -(o.c * rj);
-                slot += 1;
-            }
-            if c.diag {
-                diag.note(
-                    i as u32,
-                    j as u32,
-                    PartnerKind::Mobile,
-                    delta / (2.0 * ri.min(rj)),
-                    o.f,
-                    r,
-                );
+            let l = b.n;
+            b.i[l] = i as u32;
+            b.j[l] = j as u32;
+            b.p[l] = p as u32;
+            b.slot[l] = if cross { slot as u32 } else { u32::MAX };
+            b.rx[l] = r.x;
+            b.ry[l] = r.y;
+            b.rz[l] = r.z;
+            b.r2[l] = r2;
+            b.rs[l] = rs;
+            slot += cross as usize;
+            b.n += touching as usize;
+            if b.n == LANES {
+                flush::<L>(&mut b, c, o);
             }
         }
-        f[i - i0] += fi;
-        t[i - i0] += ti;
     }
+    if b.n > 0 {
+        flush::<L>(&mut b, c, o);
+    }
+}
+
+/// The block loop compiled for AVX-512.
+///
+/// # Safety
+/// The CPU must support AVX-512F.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+unsafe fn small_block_avx512<L: Law>(c: &Ctx, ss: &SsRefs, i0: usize, i1: usize, o: &mut BlockOut) {
+    small_block_impl::<L>(c, ss, i0, i1, o)
+}
+
+/// The block loop compiled for AVX2.
+///
+/// # Safety
+/// The CPU must support AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn small_block_avx2<L: Law>(c: &Ctx, ss: &SsRefs, i0: usize, i1: usize, o: &mut BlockOut) {
+    small_block_impl::<L>(c, ss, i0, i1, o)
+}
+
+/// Widest SIMD level of this CPU: 2 AVX-512, 1 AVX2, 0 baseline.
+fn simd_level() -> u8 {
+    use std::sync::OnceLock;
+    static LEVEL: OnceLock<u8> = OnceLock::new();
+    *LEVEL.get_or_init(|| {
+        if std::env::var_os("GRANLIFT_NO_SIMD").is_some() {
+            return 0;
+        }
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx512f") {
+                return 2;
+            }
+            if std::arch::is_x86_feature_detected!("avx2") {
+                return 1;
+            }
+        }
+        0
+    })
+}
+
+/// Evaluate one block with the widest kernel this CPU has (all give the same bits).
+fn small_block<L: Law>(c: &Ctx, ss: &SsRefs, i0: usize, i1: usize, o: &mut BlockOut) {
+    match simd_level() {
+        // SAFETY: the level was detected at run time.
+        #[cfg(target_arch = "x86_64")]
+        2 => unsafe { small_block_avx512::<L>(c, ss, i0, i1, o) },
+        #[cfg(target_arch = "x86_64")]
+        1 => unsafe { small_block_avx2::<L>(c, ss, i0, i1, o) },
+        _ => small_block_impl::<L>(c, ss, i0, i1, o),
+    }
+}
+
+/// Read-only parts of the small–small list.
+struct SsRefs<'a> {
+    start: &'a [u32],
+    nin: &'a [u32],
+    nbr: &'a [u32],
+    cross_start: &'a [u32],
 }
 
 /// Evaluate all contacts and add their forces to `st.f`, `st.t` (which hold gravity).
@@ -264,7 +483,12 @@ pub fn compute<L: Law>(
         diag,
     };
     let ss = &mut lists.ss;
-    let (start, nin, nbr, cross_start) = (&ss.start, &ss.nin, &ss.nbr, &ss.cross_start);
+    let refs = SsRefs {
+        start: &ss.start,
+        nin: &ss.nin,
+        nbr: &ss.nbr,
+        cross_start: &ss.cross_start,
+    };
     let fp = Ptr(f.as_mut_ptr());
     let tp = Ptr(t.as_mut_ptr());
     let hp = Ptr(ss.hist.as_mut_ptr());
@@ -274,32 +498,27 @@ pub fn compute<L: Law>(
     let run_block = |b: usize, d: &mut Diag| {
         let i0 = b * block;
         let i1 = ((b + 1) * block).min(ns_small);
-        let (p0, p1) = (start[i0] as usize, start[i1] as usize);
-        let (c0, c1) = (cross_start[i0] as usize, cross_start[i1] as usize);
+        let (p0, p1) = (refs.start[i0] as usize, refs.start[i1] as usize);
+        let (c0, c1) = (refs.cross_start[i0] as usize, refs.cross_start[i1] as usize);
         // SAFETY: blocks own disjoint slot ranges [i0, i1), pair ranges [p0, p1) and cross
         // ranges [c0, c1) (rows are contiguous and ordered by slot).
-        unsafe {
-            let hist = if history {
-                hp.slice(p0, p1)
-            } else {
-                hp.slice(0, 0)
-            };
-            small_block::<L>(
-                &c,
-                start,
-                nin,
-                nbr,
-                cross_start,
+        let mut o = unsafe {
+            BlockOut {
                 i0,
-                i1,
-                fp.slice(i0, i1),
-                tp.slice(i0, i1),
-                hist,
-                xfp.slice(c0, c1),
-                xtp.slice(c0, c1),
-                d,
-            );
-        }
+                p0,
+                f: fp.slice(i0, i1),
+                t: tp.slice(i0, i1),
+                hist: if history {
+                    hp.slice(p0, p1)
+                } else {
+                    hp.slice(0, 0)
+                },
+                xf: xfp.slice(c0, c1),
+                xt: xtp.slice(c0, c1),
+                diag: d,
+            }
+        };
+        small_block::<L>(&c, &refs, i0, i1, &mut o);
     };
     let (block_diags, _) = work.diags.split_at_mut(nblocks);
     if rayon::current_num_threads() > 1 && nblocks > 1 {
@@ -316,10 +535,9 @@ pub fn compute<L: Law>(
     let (gs, gslot, xf, xt) = (&ss.gather_start, &ss.gather_slot, &ss.cross_f, &ss.cross_t);
     if !xf.is_empty() {
         let gather = |(j, (fj, tj)): (usize, (&mut DVec3, &mut DVec3))| {
-            for k in gs[j] as usize..gs[j + 1] as usize {
-                let s = gslot[k] as usize;
-                *fj -= xf[s];
-                *tj += xt[s];
+            for &s in &gslot[gs[j] as usize..gs[j + 1] as usize] {
+                *fj -= xf[s as usize];
+                *tj += xt[s as usize];
             }
         };
         if rayon::current_num_threads() > 1 {
@@ -434,4 +652,61 @@ pub fn compute<L: Law>(
             );
         }
     }
+}
+
+/// Time the batched kernel alone on `n` synthetic Table 1 contacts (for benches): returns
+/// seconds per contact.
+pub fn time_kernel_batched(n: usize, reps: usize) -> f64 {
+    use super::damping_eq8::Eq8Damping;
+    use super::normal_hertz::Hertz;
+    use super::tangential_eq9_history::Eq9History;
+    use super::traits::LawOf;
+    type Eq89 = LawOf<Hertz, Eq8Damping, Eq9History, false>;
+    let pp = [PairParams {
+        inv_4rstar: 200.0,
+        kn: 6.41e4,
+        cn: 0.2,
+        kt: 18314.0,
+        ct: 0.1,
+        mu: 0.5,
+        fn_min: f64::NEG_INFINITY,
+    }];
+    let mut b = Batch::new();
+    for l in 0..LANES {
+        let a = l as f64 * 0.1;
+        b.rx[l] = 0.00499 - 1e-6 * a;
+        b.ry[l] = 1e-5 * a;
+        b.rz[l] = 2e-5;
+        b.r2[l] = b.rx[l] * b.rx[l] + b.ry[l] * b.ry[l] + b.rz[l] * b.rz[l];
+        b.rs[l] = 0.005;
+        b.dvx[l] = -0.1;
+        b.dvy[l] = 0.05 * a;
+        b.hx[l] = 1e-7;
+        b.hy[l] = 2e-7 * a;
+    }
+    b.n = LANES;
+    let t0 = std::time::Instant::now();
+    let mut acc = 0.0;
+    for _ in 0..reps {
+        for _ in 0..n / LANES {
+            #[cfg(target_arch = "x86_64")]
+            {
+                if simd_level() == 2 {
+                    unsafe { kern512::<Eq89>(&mut b, &pp) };
+                } else {
+                    kernel_lanes::<Eq89, true>(&mut b, &pp, 1e-5);
+                }
+            }
+            acc += b.fx[3];
+            b.hx[0] = 1e-7;
+        }
+    }
+    std::hint::black_box(acc);
+    t0.elapsed().as_secs_f64() / (reps * (n / LANES) * LANES) as f64
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+unsafe fn kern512<L: Law>(b: &mut Batch, pp: &[PairParams]) {
+    kernel_lanes::<L, true>(b, pp, 1e-5)
 }

@@ -35,19 +35,25 @@ pub struct PairOut {
     pub fn_: f64,
 }
 
-/// Rotate `xi` into the plane normal to `n`, keeping its length.
+/// Rotate `xi` into the plane normal to `n`, keeping its length (branch-free: a zero
+/// projection stays zero).
 #[inline(always)]
 pub fn rotate_into_plane(xi: DVec3, n: DVec3) -> DVec3 {
     let m2 = xi.length_squared();
     let p = xi - n * xi.dot(n);
     let p2 = p.length_squared();
-    if p2 > 0.0 { p * (m2 / p2).sqrt() } else { p }
+    let scale = (m2 / p2.max(f64::MIN_POSITIVE)).sqrt();
+    if p2 > 0.0 { p * scale } else { p }
 }
 
 /// The contact force between i and j.
 ///
 /// `r` = x_i − x_j, `dist` = |r| (> 0), `delta` = R_i + R_j − dist (> 0), `dv` = v_i − v_j,
 /// `rw` = R_i ω_i + R_j ω_j, `hist` the pair's ξ (ignored by laws without history).
+///
+/// Written without data-dependent branches (selects only) so that the batched caller
+/// vectorises it over contacts; every lane performs the same IEEE operations as a scalar
+/// call, so batched and scalar results are bit-identical.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 pub fn pair_force<L: Law>(
@@ -89,18 +95,19 @@ pub fn pair_force<L: Law>(
             xi = rotate_into_plane(xi, n);
             ut = rotate_into_plane(ut_k, n);
         }
-        let mut ft = -(xi * kt) - ut * ct;
+        let ft = -(xi * kt) - ut * ct;
         let fcrit = p.mu * fn_.abs();
         let ft2 = ft.length_squared();
-        if ft2 > fcrit * fcrit {
-            ft *= fcrit / ft2.sqrt();
-            xi = if kt > 0.0 {
-                -(ft + ut * ct) * (1.0 / kt)
-            } else {
-                DVec3::ZERO
-            };
-        }
-        *hist = xi;
+        // Coulomb cap: scale F_t to μ|F_n| and set ξ so that −k_t ξ − c_t u_t gives it
+        let slide = ft2 > fcrit * fcrit;
+        let ft_cap = ft * (fcrit / ft2.max(f64::MIN_POSITIVE).sqrt());
+        let xi_cap = if kt > 0.0 {
+            -(ft_cap + ut * ct) * (1.0 / kt)
+        } else {
+            DVec3::ZERO
+        };
+        let ft = if slide { ft_cap } else { ft };
+        *hist = if slide { xi_cap } else { xi };
         f += ft;
         c = n.cross(ft);
     }
