@@ -41,6 +41,9 @@ enum Command {
         /// Stop with a checkpoint after this many steps (testing the resume path).
         #[arg(long, hide = true)]
         stop_after_steps: Option<u64>,
+        /// Start from the final state of another run (its folder or checkpoint file).
+        #[arg(long)]
+        from: Option<PathBuf>,
     },
     /// Validate a scene and print its derived numbers; runs nothing.
     Check { scene: PathBuf },
@@ -132,6 +135,7 @@ fn main() -> ExitCode {
             quiet,
             resume,
             stop_after_steps,
+            from,
         } => {
             let (s, warnings) = match load(&scene) {
                 Ok(x) => x,
@@ -159,6 +163,7 @@ fn main() -> ExitCode {
                 quiet,
                 resume,
                 stop_after_steps,
+                from,
             };
             let pool = match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
                 Ok(p) => p,

@@ -104,6 +104,16 @@ impl Sim {
         Ok(sim)
     }
 
+    /// A simulation of `scene` starting from the state of another run (`--from`): the
+    /// particles, their contacts and the time come from the checkpoint, the rest (probes,
+    /// outputs, duration) from the scene. The checkpoint must hold the same particles.
+    pub fn warm_start(
+        scene: Scene,
+        ck: &crate::output::checkpoint::Checkpoint,
+    ) -> Result<Sim, BuildError> {
+        Sim::from_checkpoint(scene, ck)
+    }
+
     /// Advance one step; `diag` fills contact diagnostics and records.
     pub fn step(&mut self, diag: bool) {
         schedule::step(self, diag);

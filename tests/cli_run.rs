@@ -60,16 +60,32 @@ fn quick_scene_smoke_run_and_profile_snapshot() {
     ] {
         assert!(out.join(f).exists(), "{f} written");
     }
-    // snapshot: φ to 3 decimals, u_x to 1 mm/s, weight to 1 Pa (the meaningful digits of a
-    // 0.2 s average over 2,000 particles)
+    // snapshot of the slab and CG profiles: φ to 3 decimals, u_x to 1 mm/s, stresses to 1 Pa,
+    // T to 3 significant digits (the meaningful digits of a 0.2 s average over 2,000 particles)
     let text = std::fs::read_to_string(out.join("profiles.csv")).unwrap();
-    let mut rows = String::new();
+    let mut rows =
+        String::from("   y_m    phi   ux_m_s  W_pa   P_pa  syy_pa  sxy_pa     T_J  cg_phi\n");
     for line in text.lines().filter(|l| !l.starts_with('#')).skip(1) {
-        let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        let v: Vec<f64> = line
+            .split(',')
+            .map(|x| x.parse().unwrap_or(f64::NAN))
+            .collect();
         if v[1] < 0.005 {
             continue;
         }
-        rows += &format!("{:7.4} {:6.3} {:7.3} {:6.0}\n", v[0], v[1], v[2], v[3]);
+        rows += &format!(
+            "{:7.4} {:6.3} {:7.3} {:6.0} {:6.0} {:6.0} {:6.0} {:9.2e} {:6.3}\n",
+            v[0], v[1], v[2], v[3], v[4], v[6], v[8], v[9], v[10]
+        );
+    }
+    let s = summary(&out);
+    assert!(s["I_theta"].as_f64().is_some(), "Bagnold fit reported");
+    assert!(
+        s["point_probe"][0]["mean_p_pa"].as_f64().unwrap() > 0.0,
+        "reference point probe"
+    );
+    for f in ["probe.csv", "probe_histogram.csv"] {
+        assert!(out.join(f).exists(), "{f} written");
     }
     insta::with_settings!({snapshot_path => "../snapshots", prepend_module_to_snapshot => false}, {
         insta::assert_snapshot!("quick_profiles", rows);

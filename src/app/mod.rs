@@ -2,5 +2,6 @@
 
 pub mod bench;
 pub mod check;
+pub mod probes;
 pub mod run;
 pub mod scene_diff;

@@ -6,6 +6,7 @@ use crate::output::checkpoint::{self, CheckpointMeta, scene_hash};
 use crate::output::csv::CsvStream;
 use crate::output::progress::Progress;
 use crate::output::summary::{Summary, TetherSummary};
+use crate::probe::cg_profiles::{Bagnold, CgProfiles};
 use crate::probe::slab::{SlabAccumulator, SlabRow, surface_and_bulk};
 use crate::scene::schema::Scene;
 use crate::scene::to_ron;
@@ -31,6 +32,9 @@ pub struct RunOptions {
     /// Stop (as if interrupted, with a checkpoint) after this many steps of this session;
     /// for tests of the resume path.
     pub stop_after_steps: Option<u64>,
+    /// Start from the final state of another run (a run folder or checkpoint file) instead of
+    /// the scene's packing; time continues from that state.
+    pub from: Option<PathBuf>,
 }
 
 /// Why a run ended without finishing.
@@ -73,6 +77,8 @@ pub struct Observers {
     pub spring_t: [f64; 2],
     /// Wall time of earlier sessions [s].
     pub wall_before: f64,
+    /// Coarse-graining probes.
+    pub probes: crate::app::probes::ProbeSet,
 }
 
 /// Every default of a scene written out, so `scene.ron` is the scene as run.
@@ -88,7 +94,6 @@ pub fn fill_defaults(scene: &Scene, sim_model: &crate::scene::Model) -> Scene {
     }
     if let Some(p) = s.probes.profiles.as_mut() {
         p.w.get_or_insert(sim_model.d_ref);
-        p.dy.get_or_insert(0.5 * sim_model.d_ref);
         p.start.get_or_insert(half);
     }
     if let Some(p) = s.probes.point.as_mut() {
@@ -166,26 +171,60 @@ pub fn write_profiles(
     scene: &Scene,
     sim: &Sim,
     slab: &SlabAccumulator,
+    cg: Option<&CgProfiles>,
 ) -> std::io::Result<()> {
     let rows = slab.rows(sim.model.lx * sim.model.lz);
+    let cg_rows = cg.map(|c| c.rows(sim.model.d_ref, sim.model.rho_ref));
     let mut s = String::new();
-    s += &format!("# granlift {} slab profiles\n", env!("CARGO_PKG_VERSION"));
+    s += &format!(
+        "# granlift {} profiles along y\n",
+        env!("CARGO_PKG_VERSION")
+    );
     s += &format!(
         "# scene {} seed {} theta {} deg\n",
         scene.name, scene.seed, scene.gravity.theta_deg
     );
     s += &format!(
-        "# slab width {} m, {} samples every {} steps, window t = {:.4} .. {:.4} s\n",
+        "# slabs: width {} m, {} samples every {} steps, window t = {:.4} .. {:.4} s\n",
         slab.bin, slab.samples, scene.output.profiles.every, slab.t_first, slab.t_last
     );
     s += "# y_m: slab centre; phi: solid fraction (exact sphere-slab volumes); ux_m_s: volume-weighted mean u_x;\n";
     s += "# weight_above_pa: weight of the material above y per unit area, |g_y| sum(m above)/(lx lz)\n";
-    s += "y_m,phi,ux_m_s,weight_above_pa\n";
-    for r in &rows {
+    let mut head = String::from("y_m,phi,ux_m_s,weight_above_pa");
+    if let Some(c) = cg {
         s += &format!(
-            "{:.6e},{:.6e},{:.6e},{:.6e}\n",
+            "# coarse graining (Eq. 10-11, Heaviside sphere): w = {} m, {} x {} centres per height, {} samples, window t = {:.4} .. {:.4} s\n",
+            c.w, c.centres, c.centres, c.samples, c.t_first, c.t_last
+        );
+        s += "# cg_p_pa = tr(sigma)/3 (compression positive), cg_sxx/syy/szz/sxy_pa stress components (contact + kinetic) [Pa],\n";
+        s += "# cg_t_j granular temperature Eq. (11) [J], cg_phi solid fraction (lens volumes), cg_ux_m_s mean u_x,\n";
+        s += "# gamma_dot_per_s = d cg_ux/dy, inertial = gamma_dot d_p / sqrt(P/rho_p), mu_bulk = |sxy|/P\n";
+        head += ",cg_p_pa,cg_sxx_pa,cg_syy_pa,cg_szz_pa,cg_sxy_pa,cg_t_j,cg_phi,cg_ux_m_s,gamma_dot_per_s,inertial,mu_bulk";
+    }
+    s += &head;
+    s += "\n";
+    for (k, r) in rows.iter().enumerate() {
+        s += &format!(
+            "{:.6e},{:.6e},{:.6e},{:.6e}",
             r.y, r.phi, r.ux, r.weight_above
         );
+        if let Some(c) = cg_rows.as_ref().and_then(|v| v.get(k)) {
+            s += &format!(
+                ",{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e}",
+                c.p,
+                c.sxx,
+                c.syy,
+                c.szz,
+                c.sxy,
+                c.temperature,
+                c.phi,
+                c.ux,
+                c.gamma_dot,
+                c.inertial,
+                c.mu
+            );
+        }
+        s += "\n";
     }
     write_atomic(&dir.join("profiles.csv"), s.as_bytes())
 }
@@ -213,6 +252,7 @@ struct Runner<'a> {
     bin: f64,
     profile_start: u64,
     interrupt: Arc<AtomicBool>,
+    pcfg: crate::app::probes::ProbeConfig,
 }
 
 impl Runner<'_> {
@@ -241,11 +281,44 @@ impl Runner<'_> {
         let bytes = checkpoint::encode(&meta, &self.sim.state, &history);
         write_atomic(&self.opts.out.join("checkpoint.bin"), &bytes)
             .map_err(io("writing checkpoint"))?;
+        self.write_observations()
+    }
+
+    /// Profiles and probe files, from the accumulators as they are now.
+    fn write_observations(&self) -> Result<(), RunError> {
         if let Some(slab) = &self.obs.slab {
-            write_profiles(&self.opts.out, &self.scene, &self.sim, slab)
-                .map_err(io("writing profiles.csv"))?;
+            write_profiles(
+                &self.opts.out,
+                &self.scene,
+                &self.sim,
+                slab,
+                self.obs.probes.cg.as_ref(),
+            )
+            .map_err(io("writing profiles.csv"))?;
         }
+        let bin = self
+            .scene
+            .probes
+            .point
+            .as_ref()
+            .map(|p| p.histogram_bin_pa)
+            .unwrap_or(50.0);
+        self.obs
+            .probes
+            .write(&self.opts.out, &self.scene, bin)
+            .map_err(io("writing probe files"))?;
         Ok(())
+    }
+
+    /// The slab grid (created at the first profile or probe sample, fixed afterwards).
+    fn ensure_slab(&mut self) {
+        if self.obs.slab.is_none() {
+            self.obs.slab = Some(SlabAccumulator::for_state(
+                self.bin,
+                &self.sim.state,
+                self.floor,
+            ));
+        }
     }
 
     fn observe(&mut self, diag: bool) -> Result<(), RunError> {
@@ -285,18 +358,20 @@ impl Runner<'_> {
             }
             if step.is_multiple_of(sc.output.profiles.every) {
                 let gy = self.sim.model.gravity_at(step).y;
-                if self.obs.slab.is_none() {
-                    self.obs.slab = Some(SlabAccumulator::for_state(
-                        self.bin,
-                        &self.sim.state,
-                        self.floor,
-                    ));
-                }
+                self.ensure_slab();
                 let t = self.sim.time();
                 if let Some(s) = self.obs.slab.as_mut() {
                     s.sample(&self.sim.state, &self.sim.model, t, gy);
                 }
             }
+        }
+        if self.pcfg.due(step) {
+            let t0 = Instant::now();
+            self.ensure_slab();
+            self.obs
+                .probes
+                .observe(&self.pcfg, &self.scene, &self.sim, self.obs.slab.as_ref());
+            self.sim.timers.add("probes", t0.elapsed());
         }
         let settle = self.sim.model.settle_steps;
         if settle > 0 && step == settle {
@@ -347,6 +422,7 @@ impl Runner<'_> {
             }
         });
         let n_bed = self.scene.bed.as_ref().map(|b| b.count).unwrap_or(0);
+        let extra = self.cg_summary(hb);
         Summary {
             granlift_version: env!("CARGO_PKG_VERSION").into(),
             scene: self.scene.name.clone(),
@@ -372,8 +448,77 @@ impl Runner<'_> {
             profile_samples: self.obs.slab.as_ref().map(|s| s.samples).unwrap_or(0),
             timing_s: timing,
             tether,
-            extra: Default::default(),
+            extra,
         }
+    }
+
+    /// Figures of the CG probes: I_θ, P at y0 beside its hydrostatic value, the point probe.
+    fn cg_summary(&self, hb: Option<(f64, f64)>) -> serde_json::Map<String, serde_json::Value> {
+        use serde_json::json;
+        let mut m = serde_json::Map::new();
+        let sim = &self.sim;
+        let (d_p, rho) = (sim.model.d_ref, sim.model.rho_ref);
+        let gy = sim.model.gravity.y.abs();
+        let floor = base_floor(&self.scene, sim);
+        let y0 = self
+            .scene
+            .intruder
+            .as_ref()
+            .map(|i| i.y0)
+            .or(self.scene.probes.point.as_ref().and_then(|p| p.y))
+            .unwrap_or(0.1);
+        if let (Some(cg), Some((h_c, phi))) = (&self.obs.probes.cg, hb) {
+            let rows = cg.rows(d_p, rho);
+            let b = Bagnold {
+                floor,
+                h_c,
+                phi,
+                gy,
+                d_p,
+                rho_p: rho,
+            };
+            if let Some((i, rms)) = b.fit(&rows) {
+                m.insert("I_theta".into(), json!(i));
+                m.insert("bagnold_fit_rms_m_s".into(), json!(rms));
+            }
+            let interp =
+                |y: f64, f: &dyn Fn(&crate::probe::cg_profiles::CgRow) -> f64| -> Option<f64> {
+                    let k = rows.iter().position(|r| r.y >= y)?;
+                    if k == 0 {
+                        return Some(f(&rows[0]));
+                    }
+                    let (a, c) = (&rows[k - 1], &rows[k]);
+                    Some(f(a) + (y - a.y) / (c.y - a.y) * (f(c) - f(a)))
+                };
+            if let Some(p) = interp(y0, &|r| r.p) {
+                m.insert("P_at_y0_pa".into(), json!(p));
+            }
+            m.insert(
+                "P_hydrostatic_at_y0_pa".into(),
+                json!(rho * phi * gy * (h_c - y0)),
+            );
+            m.insert("y0_m".into(), json!(y0));
+            let mut rates = serde_json::Map::new();
+            for nd in [7.0, 20.0, 34.0] {
+                if floor + nd * d_p > h_c - 2.0 * d_p {
+                    continue;
+                }
+                if let Some(g) = interp(floor + nd * d_p, &|r| r.gamma_dot) {
+                    rates.insert(format!("{nd}_d_p"), json!(g));
+                }
+            }
+            m.insert("shear_rate_per_s".into(), serde_json::Value::Object(rates));
+            m.insert("cg_w_m".into(), json!(cg.w));
+        }
+        if let Some(p) = &self.obs.probes.point {
+            let chans: Vec<serde_json::Value> = p
+                .channels
+                .iter()
+                .map(|c| json!({"d_i_m": c.d_i, "w_p_m": c.w_p, "w_t_m": c.w_t, "mean_p_pa": c.mean_p(), "mean_t_j": c.mean_t(), "samples": c.p.len()}))
+                .collect();
+            m.insert("point_probe".into(), serde_json::Value::Array(chans));
+        }
+        m
     }
 }
 
@@ -418,6 +563,8 @@ pub fn run(mut scene: Scene, scene_path: &Path, opts: &RunOptions) -> Result<Sum
         .start
         .unwrap_or(0.5 * filled.time.duration);
     let floor = base_floor(&filled, &sim);
+    let filled_for_cfg = filled.clone();
+    let dt_for_cfg = sim.model.dt;
     let mut r = Runner {
         profile_start: (start_t / sim.model.dt).round() as u64,
         scene: filled,
@@ -429,6 +576,7 @@ pub fn run(mut scene: Scene, scene_path: &Path, opts: &RunOptions) -> Result<Sum
         floor,
         bin,
         interrupt,
+        pcfg: crate::app::probes::ProbeConfig::of(&filled_for_cfg, dt_for_cfg),
     };
     r.drive()
 }
@@ -437,7 +585,26 @@ fn fresh(scene: &Scene, opts: &RunOptions) -> Result<(Sim, Observers, Streams), 
     write_atomic(&opts.out.join("scene.ron"), to_ron(scene).as_bytes())
         .map_err(io("writing scene.ron"))?;
     let _ = std::fs::remove_file(opts.out.join("checkpoint.bin"));
-    let sim = Sim::new(scene.clone())?;
+    let sim = match &opts.from {
+        None => Sim::new(scene.clone())?,
+        Some(from) => {
+            let path = if from.is_dir() {
+                from.join("checkpoint.bin")
+            } else {
+                from.clone()
+            };
+            let model = crate::scene::resolve(scene);
+            let radius = |s: u8| {
+                model
+                    .species
+                    .get(s as usize)
+                    .map(|p| p.radius)
+                    .unwrap_or(0.0)
+            };
+            let ck = checkpoint::read(&path, &radius)?;
+            Sim::warm_start(scene.clone(), &ck)?
+        }
+    };
     let cols = thermo_columns();
     let thermo = CsvStream::create(
         &opts.out.join("thermo.csv"),
@@ -559,8 +726,9 @@ impl Runner<'_> {
         let watch_every = sc.watchdog.every;
         while self.sim.state.step < total {
             let next = self.sim.state.step + 1;
-            let diag =
-                next.is_multiple_of(sc.output.thermo_every) || next.is_multiple_of(watch_every);
+            let diag = next.is_multiple_of(sc.output.thermo_every)
+                || next.is_multiple_of(watch_every)
+                || self.pcfg.due(next);
             self.sim.step(diag);
             session_steps += 1;
             let t_obs = Instant::now();

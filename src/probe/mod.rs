@@ -1,3 +1,8 @@
-//! Probes: observers that sample the state at their cadences.
+//! Probes: observers that sample the state at their cadences — slab profiles, the
+//! coarse-grained fields of Eq. (10)–(11) as profiles and as the intruder point probe.
 
+pub mod cg_profiles;
+pub mod coarse_grain;
+pub mod frame;
+pub mod point;
 pub mod slab;

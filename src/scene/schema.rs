@@ -478,17 +478,15 @@ pub struct Probes {
     pub w_study: Option<WStudy>,
 }
 
-/// CG profiles: spheres of radius `w` on a grid of heights, each averaged over `centres`
-/// positions in the periodic x–z plane and over time.
+/// CG profiles: spheres of radius `w` at the centres of the slab bins
+/// (`output.profiles.bin`), each height averaged over `centres`² positions in the periodic
+/// x–z plane and over time.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CgProfiles {
     /// CG radius w [m]; `None` means one bed diameter.
     #[serde(default)]
     pub w: Option<f64>,
-    /// Height spacing [m]; `None` means half a bed diameter.
-    #[serde(default)]
-    pub dy: Option<f64>,
     /// Number of centres per height on a regular grid in x–z (`n × n`).
     #[serde(default = "default_centres")]
     pub centres: usize,

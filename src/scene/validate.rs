@@ -521,9 +521,6 @@ fn check_fit(scene: &Scene, c: &mut Checker) {
                 None,
             );
         }
-        if let Some(dy) = p.dy {
-            c.positive(&["probes", "profiles", "dy"], dy, "the height spacing [m]");
-        }
     }
     if let Some(p) = &scene.probes.point {
         if p.every == 0 {
