@@ -7,7 +7,11 @@
 
 // Scene errors carry the source text for rendering; they are rare, so their size does not
 // matter. `!(x > 0.0)` is used on purpose in validation: it also rejects NaN.
-#![allow(clippy::result_large_err, clippy::neg_cmp_op_on_partial_ord)]
+#![allow(
+    clippy::result_large_err,
+    clippy::neg_cmp_op_on_partial_ord,
+    clippy::needless_range_loop
+)]
 
 pub mod app;
 pub mod output;

@@ -16,6 +16,8 @@
 //!    spacing h converges like h², 1 % at the grid used.
 //! 4. Galilean invariance of T and σ; a prescribed set of velocities gives its T exactly.
 
+#![allow(clippy::needless_range_loop)]
+
 mod common;
 use common::*;
 use glam::DVec3;
