@@ -79,6 +79,15 @@ fn load(path: &std::path::Path) -> Result<(scene::Scene, Vec<String>), ExitCode>
 }
 
 fn main() -> ExitCode {
+    // error reports: no line wrapping, so messages stay greppable; colours only on a terminal
+    let _ = miette::set_hook(Box::new(|_| {
+        Box::new(
+            miette::MietteHandlerOpts::new()
+                .wrap_lines(false)
+                .color(std::io::IsTerminal::is_terminal(&std::io::stderr()))
+                .build(),
+        )
+    }));
     let cli = Cli::parse();
     match cli.command {
         Command::Check { scene } => {

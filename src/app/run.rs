@@ -79,6 +79,8 @@ pub struct Observers {
     pub wall_before: f64,
     /// Coarse-graining probes.
     pub probes: crate::app::probes::ProbeSet,
+    /// Steps at which VTK frames were written.
+    pub frame_steps: Vec<u64>,
 }
 
 /// Every default of a scene written out, so `scene.ron` is the scene as run.
@@ -112,6 +114,7 @@ pub fn fill_defaults(scene: &Scene, sim_model: &crate::scene::Model) -> Scene {
 struct Streams {
     thermo: CsvStream,
     tether: Option<CsvStream>,
+    dump: Option<CsvStream>,
 }
 
 impl Streams {
@@ -120,6 +123,9 @@ impl Streams {
         m.insert("thermo.csv".into(), self.thermo.sync()?);
         if let Some(t) = self.tether.as_mut() {
             m.insert("tether.csv".into(), t.sync()?);
+        }
+        if let Some(t) = self.dump.as_mut() {
+            m.insert("dump.lammpstrj".into(), t.sync()?);
         }
         Ok(m)
     }
@@ -323,12 +329,13 @@ impl Runner<'_> {
 
     fn observe(&mut self, diag: bool) -> Result<(), RunError> {
         let step = self.sim.state.step;
-        let sc = &self.scene;
+        let out = self.scene.output.clone();
+        let sc = &out;
         if diag {
             let (ov, _) = self.sim.forces.max_overlap();
             self.obs.max_overlap = self.obs.max_overlap.max(ov);
         }
-        if step.is_multiple_of(sc.output.thermo_every) {
+        if step.is_multiple_of(sc.thermo_every) {
             let row = thermo_row(&self.sim);
             self.streams
                 .thermo
@@ -336,7 +343,7 @@ impl Runner<'_> {
                 .map_err(io("writing thermo.csv"))?;
         }
         if let Some(t) = self.streams.tether.as_mut()
-            && step.is_multiple_of(sc.output.tether_every)
+            && step.is_multiple_of(sc.tether_every)
             && let Some(s) = self.sim.intruder_slot()
         {
             let y = self.sim.state.x[s].y;
@@ -356,13 +363,31 @@ impl Runner<'_> {
                 self.obs.spring_n += 1;
                 self.obs.spring_t[1] = self.sim.time();
             }
-            if step.is_multiple_of(sc.output.profiles.every) {
+            if step.is_multiple_of(sc.profiles.every) {
                 let gy = self.sim.model.gravity_at(step).y;
                 self.ensure_slab();
                 let t = self.sim.time();
                 if let Some(s) = self.obs.slab.as_mut() {
                     s.sample(&self.sim.state, &self.sim.model, t, gy);
                 }
+            }
+        }
+        if let Some(fr) = sc.frames.clone()
+            && step.is_multiple_of(fr.every)
+        {
+            self.sim.sync_world();
+            if fr.vtk {
+                self.obs.frame_steps.retain(|&k| k < step);
+                self.obs.frame_steps.push(step);
+                crate::output::frames::write_vtu(&self.opts.out, &self.sim, &self.obs.frame_steps)
+                    .map_err(io("writing a VTK frame"))?;
+            }
+            if let Some(d) = self.streams.dump.as_mut() {
+                let mut buf = Vec::new();
+                crate::output::frames::append_dump(&mut buf, &self.sim)
+                    .map_err(io("writing the dump"))?;
+                d.text(&String::from_utf8_lossy(&buf))
+                    .map_err(io("writing the dump"))?;
             }
         }
         if self.pcfg.due(step) {
@@ -655,7 +680,18 @@ fn fresh(scene: &Scene, opts: &RunOptions) -> Result<(Sim, Observers, Streams), 
     } else {
         None
     };
-    let mut streams = Streams { thermo, tether };
+    let dump = match &scene.output.frames {
+        Some(f) if f.dump => Some(
+            CsvStream::create_raw(&opts.out.join("dump.lammpstrj"))
+                .map_err(io("creating dump.lammpstrj"))?,
+        ),
+        _ => None,
+    };
+    let mut streams = Streams {
+        thermo,
+        tether,
+        dump,
+    };
     // the initial state (step 0) as the first thermo row
     streams
         .thermo
@@ -710,7 +746,22 @@ fn resume(scene: &Scene, opts: &RunOptions) -> Result<(Sim, Observers, Streams),
     };
     write_atomic(&opts.out.join("scene.ron"), to_ron(scene).as_bytes())
         .map_err(io("writing scene.ron"))?;
-    Ok((sim, obs, Streams { thermo, tether }))
+    let dump = match &scene.output.frames {
+        Some(f) if f.dump => Some(
+            CsvStream::resume(&opts.out.join("dump.lammpstrj"), len("dump.lammpstrj"))
+                .map_err(io("reopening dump.lammpstrj"))?,
+        ),
+        _ => None,
+    };
+    Ok((
+        sim,
+        obs,
+        Streams {
+            thermo,
+            tether,
+            dump,
+        },
+    ))
 }
 
 impl Runner<'_> {
@@ -724,6 +775,10 @@ impl Runner<'_> {
         let mut last_ck = Instant::now();
         let mut session_steps = 0u64;
         let watch_every = sc.watchdog.every;
+        if !self.opts.resume {
+            // a last good state exists from the start
+            self.checkpoint(0.0)?;
+        }
         while self.sim.state.step < total {
             let next = self.sim.state.step + 1;
             let diag = next.is_multiple_of(sc.output.thermo_every)

@@ -36,6 +36,21 @@ impl CsvStream {
         Ok(s)
     }
 
+    /// Create (truncate) a stream without any header (e.g. a LAMMPS dump).
+    pub fn create_raw(path: &Path) -> std::io::Result<CsvStream> {
+        let f = File::create(path)?;
+        Ok(CsvStream {
+            path: path.to_path_buf(),
+            out: BufWriter::new(f),
+            len: 0,
+        })
+    }
+
+    /// Append raw text.
+    pub fn text(&mut self, s: &str) -> std::io::Result<()> {
+        self.write_raw(s.as_bytes())
+    }
+
     /// Reopen a stream for appending after cutting it to `len` bytes (resume).
     pub fn resume(path: &Path, len: u64) -> std::io::Result<CsvStream> {
         let mut f = OpenOptions::new().read(true).write(true).open(path)?;

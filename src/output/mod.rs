@@ -4,6 +4,7 @@
 pub mod atomic;
 pub mod checkpoint;
 pub mod csv;
+pub mod frames;
 pub mod progress;
 pub mod summary;
 pub mod timing;

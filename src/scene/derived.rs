@@ -135,7 +135,8 @@ pub fn pair_types(scene: &Scene, model: &Model) -> Vec<PairType> {
             continue;
         }
         for b in a..ns {
-            if mobile[b] {
+            // a single intruder never meets another intruder
+            if mobile[b] && !(a == b && Some(a) == model.intruder_species) {
                 let m = sp[a].mass * sp[b].mass / (sp[a].mass + sp[b].mass);
                 push(
                     format!("{}–{}", sp[a].name, sp[b].name),

@@ -571,7 +571,7 @@ fn check_time(scene: &Scene, c: &mut Checker) {
     if dt > tc / 10.0 && !scene.time.unsafe_dt {
         c.err(&["time", "dt"],
             format!("dt = {dt:e} s is larger than t_c/10 for the {} contact (t_c = {tc:.4e} s at {V_REF} m/s impact, t_c/dt = {:.1})", worst.label, tc / dt),
-            Some(format!("use dt ≤ {:.2e} s (t_c/20), or set `unsafe_dt: true` for a deliberate stability study", tc / 20.0)));
+            Some(format!("suggested dt: {:.2e} s (t_c/20); or set `unsafe_dt: true` for a deliberate stability study", tc / 20.0)));
     } else if dt > tc / 20.0 {
         c.warn(
             &["time", "dt"],

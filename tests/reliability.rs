@@ -1,0 +1,385 @@
+//! Reliability: bad input never panics and always explains itself; a killed run resumes
+//! bit-identically; SIGINT checkpoints and says how to resume; a changed scene is refused on
+//! resume; the watchdog stops a diverging run with a diagnosis; frames open in independent
+//! readers (meshio for VTK, a LAMMPS-dump parser written from the LAMMPS docs).
+
+use proptest::prelude::*;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+fn bin() -> &'static str {
+    env!("CARGO_BIN_EXE_granlift")
+}
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let p = std::env::temp_dir().join(format!("granlift-rel-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&p);
+    p
+}
+
+fn granlift(args: &[&str]) -> std::process::Output {
+    Command::new(bin())
+        .current_dir(root())
+        .args(args)
+        .output()
+        .expect("granlift starts")
+}
+
+#[test]
+fn every_bad_scene_fails_cleanly_with_its_message() {
+    let dir = root().join("tests/bad_scenes");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "ron"))
+        .collect();
+    files.sort();
+    assert!(
+        files.len() >= 30,
+        "at least 30 bad scenes, found {}",
+        files.len()
+    );
+    let mut failures = vec![];
+    for f in &files {
+        let text = std::fs::read_to_string(f).unwrap();
+        let expect = text
+            .lines()
+            .find_map(|l| l.strip_prefix("// expect: "))
+            .expect("an expect line");
+        let o = granlift(&["check", f.to_str().unwrap()]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        let ok = !o.status.success()
+            && o.status.code() != Some(101)
+            && !err.contains("panicked")
+            && err.contains(expect);
+        if !ok {
+            failures.push(format!(
+                "{}: exit {:?}, expected `{expect}` in:\n{err}",
+                f.display(),
+                o.status.code()
+            ));
+        }
+        // the error names the file
+        if !err.contains(f.file_name().unwrap().to_str().unwrap()) {
+            failures.push(format!("{}: error does not name the file", f.display()));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    // a missing file is an error too
+    let o = granlift(&["check", "scenes/does_not_exist.ron"]);
+    assert!(
+        !o.status.success()
+            && String::from_utf8_lossy(&o.stderr).contains("cannot read scene file")
+    );
+}
+
+fn mutate(text: &str, ops: &[(u8, usize, usize)]) -> String {
+    let mut s: Vec<char> = text.chars().collect();
+    const CHARS: &[char] = &[
+        '(', ')', '[', ']', ',', ':', '"', '0', '9', '.', 'e', '-', '+', 'x', '_', ' ', '\n', '/',
+        '*',
+    ];
+    const NUMS: &[&str] = &[
+        "0",
+        "-1",
+        "1e300",
+        "-1e-300",
+        "NaN",
+        "inf",
+        "1e-30",
+        "123456789012",
+        "0.0",
+        "2",
+    ];
+    for &(op, a, b) in ops {
+        if s.is_empty() {
+            break;
+        }
+        let i = a % s.len();
+        match op % 5 {
+            0 => {
+                let j = (i + b % 8).min(s.len());
+                s.drain(i..j);
+            }
+            1 => s.insert(i, CHARS[b % CHARS.len()]),
+            2 => {
+                // replace the number that starts at or after i
+                let text: String = s.iter().collect();
+                if let Some(k) = text[text.char_indices().nth(i).map(|c| c.0).unwrap_or(0)..]
+                    .find(|c: char| c.is_ascii_digit())
+                {
+                    let start = text.char_indices().nth(i).map(|c| c.0).unwrap_or(0) + k;
+                    let end = text[start..]
+                        .find(|c: char| !(c.is_ascii_digit() || c == '.' || c == 'e' || c == '-'))
+                        .map(|e| start + e)
+                        .unwrap_or(text.len());
+                    let new = format!("{}{}{}", &text[..start], NUMS[b % NUMS.len()], &text[end..]);
+                    s = new.chars().collect();
+                }
+            }
+            3 => {
+                let text: String = s.iter().collect();
+                let lines: Vec<&str> = text.lines().collect();
+                let k = b % lines.len().max(1);
+                let mut l2: Vec<&str> = lines.clone();
+                if k < lines.len() {
+                    l2.insert(k, lines[k]);
+                }
+                s = l2.join("\n").chars().collect();
+            }
+            _ => {
+                let j = b % s.len();
+                s.swap(i, j);
+            }
+        }
+    }
+    s.into_iter().collect()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 300, .. ProptestConfig::default() })]
+
+    /// Mutated scene files never make loading (parse + validation + the derived numbers of
+    /// `check`) panic.
+    #[test]
+    fn mutated_scenes_never_panic(which in 0usize..3, ops in proptest::collection::vec((any::<u8>(), any::<usize>(), any::<usize>()), 1..6)) {
+        let files = ["scenes/quick.ron", "scenes/chute25.ron", "scenes/tests/resume.ron"];
+        let text = std::fs::read_to_string(root().join(files[which])).unwrap();
+        let m = mutate(&text, &ops);
+        let r = std::panic::catch_unwind(|| {
+            if let Ok((scene, _, _)) = granlift::scene::load_text(Path::new("mutated.ron"), m.clone()) {
+                let _ = granlift::app::check::report(&scene, &[]);
+            }
+        });
+        prop_assert!(r.is_ok(), "panic on:\n{m}");
+    }
+}
+
+/// Scenes round-trip through their RON form (what `scene.ron` in a run folder holds).
+#[test]
+fn shipped_scenes_round_trip() {
+    for f in [
+        "scenes/quick.ron",
+        "scenes/chute25.ron",
+        "scenes/tests/resume.ron",
+    ] {
+        let (s, _, _) = granlift::scene::load(&root().join(f)).unwrap();
+        let text = granlift::scene::to_ron(&s);
+        let (back, _, _) = granlift::scene::load_text(Path::new("rt.ron"), text).unwrap();
+        assert_eq!(s, back, "{f}");
+    }
+}
+
+fn run_to_end(out: &Path, extra: &[&str]) {
+    let mut args = vec![
+        "run",
+        "scenes/tests/resume.ron",
+        "--quiet",
+        "--threads",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    let o = granlift(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+fn wait_for_checkpoint(out: &Path, min_step: u64) {
+    let t0 = Instant::now();
+    loop {
+        if let Ok(b) = std::fs::read(out.join("checkpoint.bin")) {
+            // the JSON metadata follows the 14-byte magic, version and length
+            if b.len() > 26 {
+                let len = u64::from_le_bytes(b[18..26].try_into().unwrap()) as usize;
+                if let Ok(v) =
+                    serde_json::from_slice::<serde_json::Value>(&b[26..26 + len.min(b.len() - 26)])
+                    && v["step"].as_u64().unwrap_or(0) >= min_step
+                {
+                    return;
+                }
+            }
+        }
+        assert!(
+            t0.elapsed() < Duration::from_secs(120),
+            "no checkpoint appeared"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
+
+fn state_of(dir: &Path) -> (granlift::state::State, Vec<(u32, u32, glam::DVec3)>) {
+    let ck = granlift::output::checkpoint::read(&dir.join("checkpoint.bin"), &|s| {
+        [0.0025, 0.005, 0.005][s as usize]
+    })
+    .unwrap();
+    (ck.state, ck.history)
+}
+
+#[test]
+fn a_killed_run_resumes_bit_identically() {
+    let (a, b) = (tmp("kill-a"), tmp("kill-b"));
+    run_to_end(&a, &[]);
+    let mut child = Command::new(bin())
+        .current_dir(root())
+        .args([
+            "run",
+            "scenes/tests/resume.ron",
+            "--quiet",
+            "--threads",
+            "1",
+            "--out",
+            b.to_str().unwrap(),
+        ])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    wait_for_checkpoint(&b, 1);
+    child.kill().unwrap(); // SIGKILL
+    let st = child.wait().unwrap();
+    assert!(!st.success(), "the run was killed before it finished");
+    run_to_end(&b, &["--resume"]);
+    for f in [
+        "thermo.csv",
+        "tether.csv",
+        "profiles.csv",
+        "probe.csv",
+        "probe_histogram.csv",
+        "dump.lammpstrj",
+        "frames.pvd",
+    ] {
+        let (x, y) = (
+            std::fs::read(a.join(f)).unwrap(),
+            std::fs::read(b.join(f)).unwrap(),
+        );
+        assert!(x == y, "{f} differs after kill + resume");
+    }
+    let (sa, ha) = state_of(&a);
+    let (sb, hb) = state_of(&b);
+    assert_eq!(sa, sb, "final state");
+    assert_eq!(ha, hb, "final contact histories");
+    for d in [a, b] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}
+
+#[test]
+fn sigint_checkpoints_and_a_changed_scene_is_refused() {
+    let b = tmp("int");
+    let child = Command::new(bin())
+        .current_dir(root())
+        .args([
+            "run",
+            "scenes/tests/resume.ron",
+            "--threads",
+            "1",
+            "--out",
+            b.to_str().unwrap(),
+        ])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    wait_for_checkpoint(&b, 1);
+    let k = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(k.success());
+    let o = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(130), "{err}");
+    assert!(err.contains("resume with: granlift run"), "{err}");
+    // a changed scene is refused
+    let changed = std::fs::read_to_string(root().join("scenes/tests/resume.ron"))
+        .unwrap()
+        .replace("seed: 11", "seed: 12");
+    let p = b.join("changed.ron");
+    std::fs::write(&p, changed).unwrap();
+    let o = granlift(&[
+        "run",
+        p.to_str().unwrap(),
+        "--quiet",
+        "--resume",
+        "--out",
+        b.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success() && err.contains("differs") && err.contains("seed"),
+        "{err}"
+    );
+    // the same scene resumes and finishes
+    run_to_end(&b, &["--resume"]);
+    let _ = std::fs::remove_dir_all(b);
+}
+
+#[test]
+fn the_watchdog_stops_an_unstable_run_with_a_diagnosis() {
+    let b = tmp("wd");
+    let text = std::fs::read_to_string(root().join("scenes/quick.ron"))
+        .unwrap()
+        .replace("dt: 1e-5,", "dt: 2e-4, unsafe_dt: true,");
+    std::fs::create_dir_all(&b).unwrap();
+    let p = b.join("unstable.ron");
+    std::fs::write(&p, text).unwrap();
+    let o = granlift(&[
+        "run",
+        p.to_str().unwrap(),
+        "--quiet",
+        "--out",
+        b.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success(), "{err}");
+    assert!(
+        err.contains("watchdog") && err.contains("suggested dt"),
+        "{err}"
+    );
+    assert!(err.contains("particle id"), "names the particles: {err}");
+    assert!(
+        b.join("diagnosis.txt").exists() && b.join("checkpoint.bin").exists(),
+        "diagnosis and last good checkpoint kept"
+    );
+    let (st, _) = state_of(&b);
+    assert!(
+        st.x.iter().all(|x| x.is_finite()),
+        "the kept state is finite"
+    );
+    let _ = std::fs::remove_dir_all(b);
+}
+
+#[test]
+fn frames_open_in_independent_readers() {
+    let out = tmp("frames");
+    run_to_end(&out, &["--duration", "0.08"]);
+    for (script, file) in [
+        (
+            "tests/tools/check_vtu.py",
+            out.to_str().unwrap().to_string(),
+        ),
+        (
+            "tests/tools/check_dump.py",
+            out.join("dump.lammpstrj").to_str().unwrap().to_string(),
+        ),
+    ] {
+        let o = Command::new("python3")
+            .current_dir(root())
+            .args([script, &file, "1517"])
+            .output()
+            .expect("python3 runs (CI installs it with meshio)");
+        assert!(
+            o.status.success(),
+            "{script}: {}{}",
+            String::from_utf8_lossy(&o.stdout),
+            String::from_utf8_lossy(&o.stderr)
+        );
+    }
+    let _ = std::fs::remove_dir_all(out);
+}
