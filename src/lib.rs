@@ -14,6 +14,7 @@
 )]
 
 pub mod app;
+pub mod lift;
 pub mod output;
 pub mod probe;
 pub mod scene;

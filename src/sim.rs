@@ -29,6 +29,8 @@ pub struct Sim {
     pub tethers: Vec<TetherSpec>,
     /// Spring force F_s,y of the (first) tether at the last evaluation [N].
     pub spring_force: f64,
+    /// What a warm start with insertion did.
+    pub inserted: Option<crate::world::insert::Insertion>,
 }
 
 impl Sim {
@@ -69,6 +71,7 @@ impl Sim {
             timers: Timers::default(),
             tethers,
             spring_force: 0.0,
+            inserted: None,
         }
     }
 
@@ -105,13 +108,88 @@ impl Sim {
     }
 
     /// A simulation of `scene` starting from the state of another run (`--from`): the
-    /// particles, their contacts and the time come from the checkpoint, the rest (probes,
-    /// outputs, duration) from the scene. The checkpoint must hold the same particles.
+    /// particles, their contacts and the time come from the checkpoint; the rest (probes,
+    /// outputs, duration) from the scene. If the scene has an intruder and the state has not,
+    /// it is inserted (see [`crate::world::insert`]). The glued spheres must be the scene's
+    /// (same base); their ids are renumbered to this scene's.
     pub fn warm_start(
         scene: Scene,
         ck: &crate::output::checkpoint::Checkpoint,
     ) -> Result<Sim, BuildError> {
-        Sim::from_checkpoint(scene, ck)
+        let model = resolve(&scene);
+        let world = build_world(&scene, &model)?;
+        let mut sim = Sim::from_world(scene, model, world);
+        let fresh_glued = sim.state.glued.id.clone();
+        let intruder = sim.tethers.first().copied();
+        let ck_has_intruder = intruder.is_some_and(|t| ck.state.id.contains(&t.id));
+        let expected = sim.state.n() - usize::from(intruder.is_some() && !ck_has_intruder);
+        if ck.state.n() != expected || ck.state.glued.len() != fresh_glued.len() {
+            return Err(BuildError(format!(
+                "the state to start from holds {} mobile and {} glued particles; this scene needs {expected} and {} (same bed and base)",
+                ck.state.n(),
+                ck.state.glued.len(),
+                fresh_glued.len()
+            )));
+        }
+        let mut st = ck.state.clone();
+        // glued ids: the checkpoint's k-th glued sphere is this scene's k-th
+        let map: std::collections::BTreeMap<u32, u32> = st
+            .glued
+            .id
+            .iter()
+            .copied()
+            .zip(fresh_glued.iter().copied())
+            .collect();
+        let mut history: Vec<(u32, u32, glam::DVec3)> = ck
+            .history
+            .iter()
+            .map(|&(o, p, h)| (o, map.get(&p).copied().unwrap_or(p), h))
+            .collect();
+        st.glued.id = fresh_glued;
+        match intruder {
+            Some(t) if !ck_has_intruder => {
+                let sp = sim.model.intruder_species.unwrap_or(0);
+                let i = sim
+                    .scene
+                    .intruder
+                    .clone()
+                    .unwrap_or_else(|| unreachable!("a tether comes from the intruder"));
+                let centre = glam::DVec3::new(
+                    i.x.unwrap_or(0.5 * sim.model.lx),
+                    i.y0,
+                    i.z.unwrap_or(0.5 * sim.model.lz),
+                );
+                let ins = crate::world::insert::insert_intruder(
+                    &mut st,
+                    &mut history,
+                    &sim.model,
+                    sp,
+                    t.id,
+                    centre,
+                );
+                sim.inserted = Some(ins);
+                sim.state = st;
+                // a fresh list from the new positions, the old contacts carried over by id
+                sim.lists
+                    .rebuild_with_history(&mut sim.state, &sim.model, &history);
+                crate::schedule::prime(&mut sim);
+            }
+            _ => {
+                sim.state = st;
+                let c = ck.meta.common;
+                sim.lists.restore(
+                    &sim.state,
+                    &sim.model,
+                    &history,
+                    ck.meta.rebuilds,
+                    ck.meta.last_build_step,
+                    glam::DVec3::new(c[0], c[1], c[2]),
+                );
+                sim.spring_force = ck.meta.spring_force;
+            }
+        }
+        sim.sync_world();
+        Ok(sim)
     }
 
     /// Advance one step; `diag` fills contact diagnostics and records.

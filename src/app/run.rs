@@ -348,7 +348,7 @@ impl Runner<'_> {
         {
             let y = self.sim.state.x[s].y;
             t.row(&[
-                format!("{:e}", self.sim.time()),
+                format!("{:.10e}", self.sim.time()),
                 format!("{y:e}"),
                 format!("{:e}", self.sim.spring_force),
             ])

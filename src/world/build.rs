@@ -3,7 +3,8 @@
 //! the scene seed, in a fixed order, so the same scene gives the same World.
 //!
 //! Ids: mobile particles get 0..n_mobile (bed, then explicit particles, then the intruder),
-//! glued spheres get the ids after them.
+//! glued spheres get `GLUED_ID_BASE + k`, so that adding an intruder to a bed does not
+//! renumber the base.
 
 use super::base::random_discs;
 use super::components::*;
@@ -13,6 +14,9 @@ use crate::scene::schema::Scene;
 use glam::DVec3;
 use hecs::World;
 use rand::{Rng, SeedableRng};
+
+/// First id of the glued spheres.
+pub const GLUED_ID_BASE: u32 = 1 << 30;
 
 /// A scene that validated but cannot be built (e.g. a base coverage that random addition
 /// cannot reach).
@@ -165,18 +169,16 @@ pub fn build_world(scene: &Scene, model: &Model) -> Result<World, BuildError> {
                 y0: i.y0,
             },
         ));
-        next_id += 1;
     }
-    for (s, x) in glued {
+    for (k, (s, x)) in glued.into_iter().enumerate() {
         world.spawn((
-            ParticleId(next_id),
+            ParticleId(GLUED_ID_BASE + k as u32),
             SpeciesId(s),
             Position(x),
             Radius(sp[s as usize].radius),
             Mass(sp[s as usize].mass),
             Glued,
         ));
-        next_id += 1;
     }
     Ok(world)
 }

@@ -3,6 +3,7 @@
 pub mod base;
 pub mod build;
 pub mod components;
+pub mod insert;
 pub mod packing;
 
 pub use build::{BuildError, build_world};

@@ -150,6 +150,33 @@ impl Lists {
         self.restore_histories(st);
     }
 
+    /// Rebuild from the current positions (any order) with the given exported histories
+    /// (owner id, partner key, ξ), e.g. after particles were added or moved.
+    pub fn rebuild_with_history(
+        &mut self,
+        st: &mut State,
+        model: &Model,
+        history: &[(u32, u32, DVec3)],
+    ) {
+        for p in st.x.iter_mut() {
+            *p = wrap_point(*p, model.lx, model.lz);
+        }
+        self.build_from_current(st, model);
+        self.stash.clear();
+        if self.history {
+            let n_mobile_ids = st.slot_of_id.len() as u32;
+            for &(o, p, h) in history {
+                // mobile partners are looked up from either side
+                if p < n_mobile_ids && st.slot_of_id[p as usize] != u32::MAX {
+                    self.stash.push_pair(o, p, h);
+                } else {
+                    self.stash.push(o, p, h);
+                }
+            }
+        }
+        self.restore_histories(st);
+    }
+
     /// Build the lists taking the current positions as reference (positions already wrapped):
     /// sorts the small particles by cell. Histories are cleared.
     fn build_from_current(&mut self, st: &mut State, model: &Model) {

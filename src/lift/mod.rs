@@ -1,0 +1,7 @@
+//! The lift-force experiment: models (Eq. 3, 5–7, 28–33), the intruder's radical Voronoi
+//! volume, the statistics of the tether force, and the sweep over intruder sizes, densities,
+//! angles and heights.
+
+pub mod models;
+pub mod stats;
+pub mod voronoi;
