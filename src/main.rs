@@ -47,6 +47,39 @@ enum Command {
     },
     /// Validate a scene and print its derived numbers; runs nothing.
     Check { scene: PathBuf },
+    /// Evaluate an intruder run: lift ± error, ΔP/P0, ΔT/T0 and the models.
+    Lift {
+        run: PathBuf,
+        /// The intruder-free reference run (same flow) for ΔP, ΔT, φ, I_θ.
+        #[arg(long)]
+        reference: Option<PathBuf>,
+        /// Scale Σ of van der Vaart's Saffman term (S = Σ ρ_p g_y d_p²).
+        #[arg(long, default_value_t = std::f64::consts::PI / 6.0)]
+        vdv_sigma: f64,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Run a sweep of intruder cases (resumable), write sweep.csv and the figures.
+    Sweep {
+        sweep: PathBuf,
+        /// Output folder (default: runs/<sweep file stem>/).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Cases run at the same time.
+        #[arg(long, default_value_t = 1)]
+        jobs: usize,
+        /// Threads per case (default: all cores / jobs).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Folder of developed states shared between sweeps (default: <out>/../cache).
+        #[arg(long)]
+        cache: Option<PathBuf>,
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Write the SVG figures of a run or sweep folder.
+    Plot { dir: PathBuf },
     /// Particle-steps per second on a developed state, with a breakdown by system.
     Bench {
         scene: PathBuf,
@@ -97,6 +130,105 @@ fn main() -> ExitCode {
             };
             print!("{}", check::report(&s, &warnings));
             ExitCode::SUCCESS
+        }
+        Command::Lift {
+            run,
+            reference,
+            vdv_sigma,
+            json,
+        } => match granlift::lift::experiment::evaluate(&run, reference.as_deref(), vdv_sigma) {
+            Ok(r) => {
+                if json {
+                    println!("{}", serde_json::to_string_pretty(&r).unwrap_or_default());
+                } else {
+                    print!("{}", granlift::lift::experiment::report(&r));
+                }
+                let _ = granlift::output::atomic::write_atomic(
+                    &run.join("lift.json"),
+                    serde_json::to_string_pretty(&r)
+                        .unwrap_or_default()
+                        .as_bytes(),
+                );
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::from(1)
+            }
+        },
+        Command::Sweep {
+            sweep,
+            out,
+            jobs,
+            threads,
+            cache,
+            quiet,
+        } => {
+            let stem = sweep
+                .file_stem()
+                .map(|s| s.to_string_lossy().to_string())
+                .unwrap_or_else(|| "sweep".into());
+            let out = out.unwrap_or_else(|| PathBuf::from("runs").join(stem));
+            let cores = std::thread::available_parallelism()
+                .map(|n| n.get())
+                .unwrap_or(1);
+            let threads = threads.unwrap_or((cores / jobs.max(1)).max(1));
+            let opts = granlift::app::sweep::SweepOptions {
+                out: out.clone(),
+                jobs,
+                threads,
+                cache,
+                quiet,
+            };
+            match granlift::app::sweep::run_sweep(&sweep, &opts) {
+                Ok(rs) => {
+                    if !quiet {
+                        eprintln!("sweep: {} cases in {}", rs.len(), out.display());
+                        print!(
+                            "{}",
+                            std::fs::read_to_string(out.join("sweep.csv")).unwrap_or_default()
+                        );
+                    }
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    ExitCode::from(1)
+                }
+            }
+        }
+        Command::Plot { dir } => {
+            let sweep_csv = dir.join("sweep.csv");
+            let res = if sweep_csv.exists() {
+                let mut rs = vec![];
+                if let Ok(rd) = std::fs::read_dir(&dir) {
+                    for e in rd.flatten() {
+                        let p = e.path();
+                        if p.file_name()
+                            .is_some_and(|n| n.to_string_lossy().starts_with("lift_"))
+                            && let Ok(t) = std::fs::read_to_string(&p)
+                            && let Ok(r) = serde_json::from_str(&t)
+                        {
+                            rs.push(r);
+                        }
+                    }
+                }
+                granlift::app::plot::plot_sweep(&dir, &rs)
+            } else {
+                granlift::app::plot::plot_run(&dir)
+            };
+            match res {
+                Ok(files) => {
+                    for f in files {
+                        println!("{}", dir.join(f).display());
+                    }
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    ExitCode::from(1)
+                }
+            }
         }
         Command::Bench {
             scene,

@@ -2,6 +2,8 @@
 
 pub mod bench;
 pub mod check;
+pub mod plot;
 pub mod probes;
 pub mod run;
 pub mod scene_diff;
+pub mod sweep;

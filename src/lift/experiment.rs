@@ -1,0 +1,361 @@
+//! Evaluating an intruder run (`granlift lift RUNDIR [--reference REFDIR]`): the measured lift
+//! with its error bar, the like-for-like ΔP/P0 and ΔT/T0, and every model's prediction.
+//!
+//! Protocol:
+//! 1. The averaging window starts at the latest of: the scene's averaging start
+//!    (`output.profiles.start`, after the insertion transient), the MSER steady-state point of
+//!    the flow's kinetic energy and mean u_x (thermo.csv), and the MSER point of the spring
+//!    force (tether.csv). It ends with the run.
+//! 2. F_lift = −(F_s + F_g): L = F_lift/(ρ_I V_I g_y) = 1 − ⟨F_s,y⟩/(m_I g_y), with the
+//!    standard error of ⟨F_s,y⟩ from block averaging (block size reported).
+//! 3. P1, T1: the intruder run's point probe over the window; P0, T0: the reference run's
+//!    probe channel of the same d_I (same CG radii, same height); P0 also hydrostatic,
+//!    ρ_p φ |g_y| (h_c − y0).
+//! 4. φ, h_c, I_θ and μ at y0 come from the reference run's profiles; φ_I from the radical
+//!    Voronoi cell of the intruder in the final state.
+
+use super::models::*;
+use super::stats::{block_average, mser};
+use super::voronoi::{Bounds, Site, radical_cell_volume};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// Everything measured and predicted for one intruder run. Forces normalised by m_I g_y.
+#[derive(Debug, Clone, Default, Serialize, Deserialize, PartialEq)]
+pub struct LiftResult {
+    pub run: String,
+    pub d_over_dp: f64,
+    pub rho_i_over_rho_p: f64,
+    pub theta_deg: f64,
+    pub y0_m: f64,
+    pub seed: u64,
+    /// Bed diameter d_p [m].
+    pub d_p_m: f64,
+    /// Averaging window [s] and how it was chosen.
+    pub window_s: [f64; 2],
+    pub window_reason: String,
+    pub flow_steady: bool,
+    /// F_lift/(m_I g_y) and its standard error.
+    pub lift: f64,
+    pub lift_se: f64,
+    pub block_samples: usize,
+    pub blocks: usize,
+    /// −⟨F_s,y⟩/(m_I g_y): the paper's F_s of Fig. 6 (upward net force held by the spring).
+    pub spring_over_weight: f64,
+    pub p1_pa: f64,
+    pub t1_j: f64,
+    pub p0_pa: Option<f64>,
+    pub t0_j: Option<f64>,
+    pub p0_hydrostatic_pa: Option<f64>,
+    pub dp_over_p0: Option<f64>,
+    pub dt_over_t0: Option<f64>,
+    pub phi: Option<f64>,
+    pub phi_i: Option<f64>,
+    pub i_theta: Option<f64>,
+    pub mu_bulk: Option<f64>,
+    /// Eq. (28) F_bn/(m_I g_y), Eq. (32)/(33), Jing, van der Vaart (b0 = 130, 93), Archimedes.
+    pub f_bn_over_weight: Option<f64>,
+    pub eq33: Option<f64>,
+    pub neutral_rho_i_over_rho_p: Option<f64>,
+    pub jing: Option<f64>,
+    pub vdv_b130: Option<f64>,
+    pub vdv_b93: Option<f64>,
+    pub vdv_sigma: f64,
+    pub archimedes: Option<f64>,
+}
+
+/// A CSV with `#` comments: the column names and the rows.
+pub fn read_csv(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>), String> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let mut lines = text
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.is_empty());
+    let head: Vec<String> = lines
+        .next()
+        .ok_or_else(|| format!("{} is empty", path.display()))?
+        .split(',')
+        .map(|s| s.to_string())
+        .collect();
+    let rows = lines
+        .map(|l| {
+            l.split(',')
+                .map(|x| x.trim().parse::<f64>().unwrap_or(f64::NAN))
+                .collect()
+        })
+        .collect();
+    Ok((head, rows))
+}
+
+fn column(head: &[String], rows: &[Vec<f64>], name: &str) -> Result<Vec<f64>, String> {
+    let k = head
+        .iter()
+        .position(|h| h == name)
+        .ok_or_else(|| format!("no column {name}"))?;
+    Ok(rows
+        .iter()
+        .map(|r| r.get(k).copied().unwrap_or(f64::NAN))
+        .collect())
+}
+
+fn json(path: &Path) -> Result<serde_json::Value, String> {
+    let t = std::fs::read_to_string(path)
+        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    serde_json::from_str(&t).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// The time from which a thermo quantity is steady (MSER), and whether it is.
+fn steady_from(t: &[f64], x: &[f64]) -> (f64, bool) {
+    let (k, ok) = mser(x);
+    (t.get(k).copied().unwrap_or(0.0), ok)
+}
+
+/// Mean of a probe channel over a time window.
+fn probe_mean(dir: &Path, d_i: f64, t0: f64, t1: f64) -> Option<(f64, f64, usize)> {
+    let (h, rows) = read_csv(&dir.join("probe.csv")).ok()?;
+    let (t, d, p, tt) = (
+        column(&h, &rows, "t_s").ok()?,
+        column(&h, &rows, "d_i_m").ok()?,
+        column(&h, &rows, "p_pa").ok()?,
+        column(&h, &rows, "temperature_j").ok()?,
+    );
+    let sel: Vec<usize> = (0..t.len())
+        .filter(|&k| (d[k] - d_i).abs() < 1e-9 && t[k] >= t0 && t[k] <= t1 + 1e-12)
+        .collect();
+    if sel.is_empty() {
+        return None;
+    }
+    let n = sel.len() as f64;
+    Some((
+        sel.iter().map(|&k| p[k]).sum::<f64>() / n,
+        sel.iter().map(|&k| tt[k]).sum::<f64>() / n,
+        sel.len(),
+    ))
+}
+
+/// The intruder's radical Voronoi solid fraction φ_I = V_I/Ṽ_I in a run's final state.
+pub fn intruder_phi_i(dir: &Path, scene: &crate::scene::Scene) -> Option<f64> {
+    let model = crate::scene::resolve(scene);
+    let radius = |s: u8| {
+        model
+            .species
+            .get(s as usize)
+            .map(|p| p.radius)
+            .unwrap_or(0.0)
+    };
+    let ck = crate::output::checkpoint::read(&dir.join("checkpoint.bin"), &radius).ok()?;
+    let st = &ck.state;
+    let isp = model.intruder_species? as u8;
+    let slot = st.species.iter().position(|&s| s == isp)?;
+    let mut sites: Vec<Site> = (0..st.n())
+        .map(|a| Site {
+            x: crate::state::wrap_point(st.x[a], model.lx, model.lz),
+            r: st.radius[a],
+        })
+        .collect();
+    sites.extend((0..st.glued.len()).map(|g| Site {
+        x: st.glued.x[g],
+        r: st.glued.radius[g],
+    }));
+    let top = sites.iter().map(|s| s.x.y + s.r).fold(0.0, f64::max);
+    let b = Bounds {
+        lo: glam::DVec3::new(0.0, 0.0, 0.0),
+        hi: glam::DVec3::new(model.lx, top, model.lz),
+        periodic: [true, false, true],
+    };
+    let v = radical_cell_volume(slot, &sites, &b);
+    Some(volume(2.0 * st.radius[slot]) / v)
+}
+
+/// Evaluate an intruder run folder against an optional reference run folder.
+pub fn evaluate(dir: &Path, reference: Option<&Path>, sigma: f64) -> Result<LiftResult, String> {
+    let scene_text = std::fs::read_to_string(dir.join("scene.ron"))
+        .map_err(|e| format!("cannot read {}/scene.ron: {e}", dir.display()))?;
+    let scene: crate::scene::Scene = crate::scene::load::ron_options()
+        .from_str(&scene_text)
+        .map_err(|e| format!("{}/scene.ron: {e}", dir.display()))?;
+    let intr = scene
+        .intruder
+        .clone()
+        .ok_or_else(|| format!("{} is not an intruder run", dir.display()))?;
+    let model = crate::scene::resolve(&scene);
+    let d_p = model.d_ref;
+    let rho_p = model.rho_ref;
+    let g_y = model.gravity.y.abs();
+    let m_i = intr.density * volume(intr.diameter);
+    let weight = m_i * g_y;
+    // steady state of the flow and of the spring
+    let (th, tr) = read_csv(&dir.join("thermo.csv"))?;
+    let t = column(&th, &tr, "t_s")?;
+    let (ke, ux) = (
+        column(&th, &tr, "kinetic_energy_j")?,
+        column(&th, &tr, "mean_ux_m_s")?,
+    );
+    let start = scene
+        .output
+        .profiles
+        .start
+        .unwrap_or(0.5 * scene.time.duration);
+    let in_run = |x: &[f64]| -> (Vec<f64>, Vec<f64>) {
+        let k: Vec<usize> = (0..t.len()).filter(|&i| t[i] >= start).collect();
+        (
+            k.iter().map(|&i| t[i]).collect(),
+            k.iter().map(|&i| x[i]).collect(),
+        )
+    };
+    let (tk, kk) = in_run(&ke);
+    let (tu, uu) = in_run(&ux);
+    let (t_ke, ok_ke) = steady_from(&tk, &kk);
+    let (t_ux, ok_ux) = steady_from(&tu, &uu);
+    let (sh, sr) = read_csv(&dir.join("tether.csv"))?;
+    let ts = column(&sh, &sr, "t_s")?;
+    let fs = column(&sh, &sr, "spring_force_n")?;
+    let sel: Vec<usize> = (0..ts.len()).filter(|&i| ts[i] >= start).collect();
+    let (t_s_all, f_s_all): (Vec<f64>, Vec<f64>) = (
+        sel.iter().map(|&i| ts[i]).collect(),
+        sel.iter().map(|&i| fs[i]).collect(),
+    );
+    let (t_spring, _) = steady_from(&t_s_all, &f_s_all);
+    let t0 = start.max(t_ke).max(t_ux).max(t_spring);
+    let reason = format!(
+        "start {start:.3} s; MSER steady from: KE {t_ke:.3} s, mean u_x {t_ux:.3} s, spring force {t_spring:.3} s"
+    );
+    let win: Vec<f64> = (0..ts.len())
+        .filter(|&i| ts[i] >= t0)
+        .map(|i| fs[i])
+        .collect();
+    let t1 = ts.last().copied().unwrap_or(t0);
+    let (mean_fs, se_fs, bsz, nb) = block_average(&win)
+        .ok_or_else(|| format!("{}: too few tether samples after {t0:.3} s", dir.display()))?;
+    let mut r = LiftResult {
+        run: dir.display().to_string(),
+        d_over_dp: intr.diameter / d_p,
+        rho_i_over_rho_p: intr.density / rho_p,
+        theta_deg: scene.gravity.theta_deg,
+        y0_m: intr.y0,
+        seed: scene.seed,
+        d_p_m: d_p,
+        window_s: [t0, t1],
+        window_reason: reason,
+        flow_steady: ok_ke && ok_ux,
+        lift: 1.0 - mean_fs / weight,
+        lift_se: se_fs / weight,
+        block_samples: bsz,
+        blocks: nb,
+        spring_over_weight: -mean_fs / weight,
+        vdv_sigma: sigma,
+        ..Default::default()
+    };
+    if let Some((p1, t1v, _)) = probe_mean(dir, intr.diameter, t0, t1) {
+        r.p1_pa = p1;
+        r.t1_j = t1v;
+    }
+    r.phi_i = intruder_phi_i(dir, &scene);
+    let rho_ratio = rho_p / intr.density;
+    let d = r.d_over_dp;
+    if let Some(refdir) = reference {
+        let s = json(&refdir.join("summary.json"))?;
+        let phi = s["phi_bulk"].as_f64();
+        let h_c = s["h_c_m"].as_f64();
+        r.phi = phi;
+        r.i_theta = s["I_theta"].as_f64();
+        if let (Some(phi), Some(h_c)) = (phi, h_c) {
+            r.p0_hydrostatic_pa = Some(rho_p * phi * g_y * (h_c - intr.y0));
+        }
+        // μ at y0 from the reference CG profile
+        if let Ok((ph, pr)) = read_csv(&refdir.join("profiles.csv"))
+            && let (Ok(y), Ok(mu)) = (column(&ph, &pr, "y_m"), column(&ph, &pr, "mu_bulk"))
+            && let Some(k) = y.iter().position(|&v| v >= intr.y0)
+        {
+            r.mu_bulk = Some(mu[k]);
+        }
+        // the reference probe over its whole window
+        if let Some((p0, t0v, _)) =
+            probe_mean(refdir, intr.diameter, f64::NEG_INFINITY, f64::INFINITY)
+        {
+            r.p0_pa = Some(p0);
+            r.t0_j = Some(t0v);
+            r.dp_over_p0 = Some((r.p1_pa - p0) / p0);
+            r.dt_over_t0 = Some((r.t1_j - t0v) / t0v);
+        }
+        if let (Some(dp), Some(dt)) = (r.dp_over_p0, r.dt_over_t0) {
+            let x = exponent(dt, dp);
+            r.eq33 = Some(eq33(x, rho_ratio));
+            r.neutral_rho_i_over_rho_p = neutral_density_ratio(x);
+            if let Some(phi) = phi {
+                r.f_bn_over_weight = Some(f_bn(x, rho_p, phi, g_y, volume(intr.diameter)) / weight);
+            }
+        }
+        if let Some(phi) = phi {
+            r.jing = Some(jing(d, phi, rho_ratio));
+            r.archimedes = Some(archimedes(phi, rho_ratio));
+            if let (Some(phi_i), Some(i)) = (r.phi_i, r.i_theta) {
+                let mu = r
+                    .mu_bulk
+                    .filter(|m| m.is_finite() && *m > 0.0)
+                    .unwrap_or(scene.gravity.theta_deg.to_radians().tan());
+                r.vdv_b130 = Some(van_der_vaart(
+                    d,
+                    phi,
+                    phi_i,
+                    i,
+                    mu,
+                    rho_ratio,
+                    &VdvSaffman {
+                        sigma,
+                        ..VdvSaffman::VDV
+                    },
+                ));
+                r.vdv_b93 = Some(van_der_vaart(
+                    d,
+                    phi,
+                    phi_i,
+                    i,
+                    mu,
+                    rho_ratio,
+                    &VdvSaffman {
+                        sigma,
+                        ..VdvSaffman::REFIT
+                    },
+                ));
+            }
+        }
+    }
+    Ok(r)
+}
+
+/// The report `granlift lift` prints.
+pub fn report(r: &LiftResult) -> String {
+    let o = |v: Option<f64>| v.map(|x| format!("{x:.4}")).unwrap_or_else(|| "-".into());
+    format!(
+        "intruder d_I/d_p = {}, rho_I/rho_p = {}, theta = {} deg, y0 = {} m\n\
+         window t = {:.3} .. {:.3} s ({}; flow steady: {})\n\
+         F_lift/(m_I g_y) = {:.4} ± {:.4} (block averaging: {} blocks of {} samples)\n\
+         dP/P0 = {}, dT/T0 = {} (P1 = {:.1} Pa, P0 = {} Pa, hydrostatic P0 = {} Pa)\n\
+         Eq. (32/33) = {}, Jing = {}, van der Vaart b0=130: {}, b0=93: {} (Σ = {:.4}), Archimedes = {}, φ_I = {}\n",
+        r.d_over_dp,
+        r.rho_i_over_rho_p,
+        r.theta_deg,
+        r.y0_m,
+        r.window_s[0],
+        r.window_s[1],
+        r.window_reason,
+        r.flow_steady,
+        r.lift,
+        r.lift_se,
+        r.blocks,
+        r.block_samples,
+        o(r.dp_over_p0),
+        o(r.dt_over_t0),
+        r.p1_pa,
+        o(r.p0_pa),
+        o(r.p0_hydrostatic_pa),
+        o(r.eq33),
+        o(r.jing),
+        o(r.vdv_b130),
+        o(r.vdv_b93),
+        r.vdv_sigma,
+        o(r.archimedes),
+        o(r.phi_i)
+    )
+}

@@ -1,0 +1,158 @@
+//! Sweeps: an interrupted and resumed sweep gives the same sweep.csv as an uninterrupted one;
+//! a snapshot of the quick sweep's table.
+
+use std::os::unix::process::CommandExt;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+fn bin() -> &'static str {
+    env!("CARGO_BIN_EXE_granlift")
+}
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let p = std::env::temp_dir().join(format!("granlift-sweep-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&p);
+    p
+}
+
+fn sweep(file: &str, out: &Path, cache: &Path) -> std::process::Output {
+    Command::new(bin())
+        .current_dir(root())
+        .args([
+            "sweep",
+            file,
+            "--jobs",
+            "2",
+            "--threads",
+            "1",
+            "--quiet",
+            "--out",
+            out.to_str().unwrap(),
+            "--cache",
+            cache.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn an_interrupted_sweep_resumes_to_the_same_table() {
+    let (a, b) = (tmp("a"), tmp("b"));
+    let o = sweep(
+        "scenes/tests/sweep_tiny.ron",
+        &a.join("out"),
+        &a.join("cache"),
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // start the same sweep elsewhere and kill the whole process group once cases are running
+    let child = Command::new(bin())
+        .current_dir(root())
+        .args([
+            "sweep",
+            "scenes/tests/sweep_tiny.ron",
+            "--jobs",
+            "2",
+            "--threads",
+            "1",
+            "--quiet",
+        ])
+        .arg("--out")
+        .arg(b.join("out"))
+        .arg("--cache")
+        .arg(b.join("cache"))
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .process_group(0)
+        .spawn()
+        .unwrap();
+    let t0 = Instant::now();
+    let started = |d: &Path| {
+        std::fs::read_dir(d)
+            .map(|rd| {
+                rd.flatten().any(|e| {
+                    e.file_name().to_string_lossy().starts_with("case_")
+                        && e.path().join("checkpoint.bin").exists()
+                })
+            })
+            .unwrap_or(false)
+    };
+    while !started(&b.join("out")) {
+        assert!(
+            t0.elapsed() < Duration::from_secs(120),
+            "cases never started"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    std::thread::sleep(Duration::from_millis(300));
+    let pgid = child.id().to_string();
+    let _ = Command::new("kill")
+        .args(["-KILL", "--", &format!("-{pgid}")])
+        .status();
+    let mut child = child;
+    let _ = child.wait();
+    assert!(!b.join("out/sweep.csv").exists(), "killed before the end");
+    let o = sweep(
+        "scenes/tests/sweep_tiny.ron",
+        &b.join("out"),
+        &b.join("cache"),
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let ta = std::fs::read_to_string(a.join("out/sweep.csv")).unwrap();
+    let tb = std::fs::read_to_string(b.join("out/sweep.csv")).unwrap();
+    assert_eq!(ta, tb, "resumed sweep table");
+    assert_eq!(
+        ta.lines().filter(|l| !l.starts_with('#')).count(),
+        3,
+        "header and two cases"
+    );
+    for d in [a, b] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}
+
+/// The quick sweep end to end (about 2 minutes on 2 cores): the table, rounded to the digits
+/// its statistics support (the lift to 0.01, ΔP/P0 and ΔT/T0 to 0.001, φ to 0.001), and its
+/// figures.
+#[test]
+fn quick_sweep_table_snapshot() {
+    let d = tmp("quick");
+    let o = sweep("scenes/sweeps/quick.ron", &d.join("out"), &d.join("cache"));
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(d.join("out/sweep.csv")).unwrap();
+    let mut lines = text.lines().filter(|l| !l.starts_with('#'));
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |n: &str| head.iter().position(|h| *h == n).unwrap();
+    let mut rows = String::from("d_over_dp lift lift_se dP/P0 dT/T0 eq32 jing phi phi_I\n");
+    for l in lines {
+        let v: Vec<&str> = l.split(',').collect();
+        let f = |n: &str| v[col(n)].parse::<f64>().unwrap_or(f64::NAN);
+        rows += &format!(
+            "{} {:.2} {:.2} {:.3} {:.3} {:.3} {:.3} {:.3} {:.3}\n",
+            v[col("d_over_dp")],
+            f("lift"),
+            f("lift_se"),
+            f("dp_over_p0"),
+            f("dt_over_t0"),
+            f("eq32_33"),
+            f("jing"),
+            f("phi"),
+            f("phi_i")
+        );
+    }
+    insta::with_settings!({snapshot_path => "../snapshots", prepend_module_to_snapshot => false}, {
+        insta::assert_snapshot!("quick_sweep_table", rows);
+    });
+    for f in [
+        "fig7_lift_vs_size.svg",
+        "fig9_dP_dT.svg",
+        "fig6_fs_vs_fbn.svg",
+    ] {
+        assert!(d.join("out").join(f).exists(), "{f}");
+    }
+    let _ = std::fs::remove_dir_all(d);
+}
