@@ -101,6 +101,7 @@ impl Sim {
             ck.meta.rebuilds,
             ck.meta.last_build_step,
             glam::DVec3::new(c[0], c[1], c[2]),
+            ck.meta.advect.clone(),
         );
         sim.spring_force = ck.meta.spring_force;
         sim.sync_world();
@@ -184,6 +185,7 @@ impl Sim {
                     ck.meta.rebuilds,
                     ck.meta.last_build_step,
                     glam::DVec3::new(c[0], c[1], c[2]),
+                    ck.meta.advect.clone(),
                 );
                 sim.spring_force = ck.meta.spring_force;
             }

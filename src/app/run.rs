@@ -279,6 +279,7 @@ impl Runner<'_> {
             rebuilds: self.sim.lists.rebuilds,
             last_build_step: self.sim.lists.last_build_step,
             common: [c.x, c.y, c.z],
+            advect: self.sim.lists.advect.clone(),
             spring_force: self.sim.spring_force,
             streams,
             observers: serde_json::to_value(&obs).unwrap_or_default(),

@@ -33,6 +33,9 @@ pub struct CheckpointMeta {
     pub last_build_step: u64,
     /// The rebuild test's lagged common displacement [m].
     pub common: [f64; 3],
+    /// The Advected rebuild test's mean-flow profile of the last build.
+    #[serde(default)]
+    pub advect: Option<crate::systems::broadphase::AdvectProfile>,
     pub spring_force: f64,
     /// Byte length of each append-only output at the time of the checkpoint.
     pub streams: BTreeMap<String, u64>,

@@ -368,8 +368,13 @@ pub enum Rebuild {
     /// Rebuild when a particle has moved more than half the skin relative to the mean
     /// displacement of all mobile particles (pair distances are invariant under a common
     /// translation).
-    #[default]
     MeanFlow,
+    /// Rebuild when the displacements relative to the mean flow profile u_x(y) measured at
+    /// the last build, plus the shear that profile implies across a neighbour distance, could
+    /// have closed the skin: 2 max|x − x_ref − U(y_ref) t e_x| + G t (c + s) ≥ s, with G the
+    /// profile's largest shear rate, c the largest contact distance, s the skin.
+    #[default]
+    Advected,
 }
 
 /// Outputs and their cadences.

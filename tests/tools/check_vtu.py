@@ -18,7 +18,11 @@ for name, comps in [("id", 1), ("type", 1), ("radius", 1), ("velocity", 3), ("om
 assert (m.point_data["radius"] > 0).all()
 types = set(int(t) for t in m.point_data["type"])
 assert types <= {1, 2, 3, 4} and 1 in types, types
-ids = sorted(int(i) for i in m.point_data["id"])
-assert ids == list(range(expect_n)), "ids are 0..n-1"
+ids = [int(i) for i in m.point_data["id"]]
+types_of = [int(t) for t in m.point_data["type"]]
+assert len(set(ids)) == expect_n, "ids are unique"
+mobile = sorted(i for i, t in zip(ids, types_of) if t != 2)
+assert mobile == list(range(len(mobile))), "mobile ids are 0..n_mobile-1"
+assert all(i >= 2**30 for i, t in zip(ids, types_of) if t == 2), "glued ids from 2^30"
 assert m.cells[0].type == "vertex" and len(m.cells[0].data) == expect_n
 print(f"OK {frame}: {expect_n} points, types {sorted(types)}, {len(sets)} frames")

@@ -20,6 +20,72 @@ use history_stash::{HistoryStash, WALL_KEY};
 use large::{ExtraPair, WallPair, build_extra, build_walls};
 use pair_list::{J_MASK, SsList, shift_table};
 
+/// The mean u_x profile measured at a list build: values at bin centres y0 + (k + ½) dy,
+/// linear in between, constant beyond; `g` its largest slope [1/s].
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct AdvectProfile {
+    pub y0: f64,
+    pub dy: f64,
+    pub u: Vec<f64>,
+    pub g: f64,
+}
+
+impl AdvectProfile {
+    /// Measure the profile of the mobile particles in bins of `dy`.
+    pub fn measure(st: &State, dy: f64) -> AdvectProfile {
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for p in &st.x {
+            lo = lo.min(p.y);
+            hi = hi.max(p.y);
+        }
+        if !lo.is_finite() {
+            return AdvectProfile {
+                y0: 0.0,
+                dy,
+                u: vec![0.0],
+                g: 0.0,
+            };
+        }
+        let nb = ((((hi - lo) / dy).floor() as usize) + 1).min(100_000);
+        let (mut sum, mut cnt) = (vec![0.0; nb], vec![0u32; nb]);
+        for (p, v) in st.x.iter().zip(&st.v) {
+            let k = (((p.y - lo) / dy) as usize).min(nb - 1);
+            sum[k] += v.x;
+            cnt[k] += 1;
+        }
+        let mut u = vec![0.0; nb];
+        let mut last = None;
+        for k in 0..nb {
+            if cnt[k] > 0 {
+                u[k] = sum[k] / cnt[k] as f64;
+                last = Some(u[k]);
+            } else {
+                u[k] = last.unwrap_or(0.0);
+            }
+        }
+        let g = u
+            .windows(2)
+            .map(|w| (w[1] - w[0]).abs() / dy)
+            .fold(0.0, f64::max);
+        AdvectProfile { y0: lo, dy, u, g }
+    }
+
+    /// U(y) [m/s].
+    #[inline]
+    pub fn at(&self, y: f64) -> f64 {
+        let s = (y - self.y0) / self.dy - 0.5;
+        if s <= 0.0 {
+            return self.u[0];
+        }
+        let k = s.floor() as usize;
+        if k + 1 >= self.u.len() {
+            return *self.u.last().unwrap_or(&0.0);
+        }
+        let f = s - k as f64;
+        self.u[k] + f * (self.u[k + 1] - self.u[k])
+    }
+}
+
 /// All neighbour lists and their bookkeeping.
 #[derive(Debug, Default)]
 pub struct Lists {
@@ -45,8 +111,16 @@ pub struct Lists {
     near: Vec<bool>,
     /// Common displacement of the MeanFlow test (the previous step's mean).
     common: DVec3,
+    /// The mean-flow profile of the Advected test (state: a checkpoint carries it).
+    pub advect: Option<AdvectProfile>,
+    /// U(y_ref) per slot for the Advected test.
+    u_adv: Vec<f64>,
+    /// Largest contact distance between mobile particles [m].
+    c_max: f64,
     /// Vertical travel allowed to particles far from immobile objects [m].
     margin: f64,
+    /// Time step [s].
+    dt: f64,
     stash: HistoryStash,
     perm: Vec<u32>,
     counts: Vec<u32>,
@@ -61,6 +135,7 @@ impl Lists {
             block: model.block,
             history,
             margin: 2.0 * model.d_ref,
+            dt: model.dt,
             ..Default::default()
         }
     }
@@ -181,6 +256,7 @@ impl Lists {
     /// sorts the small particles by cell. Histories are cleared.
     fn build_from_current(&mut self, st: &mut State, model: &Model) {
         let ns = st.n_small;
+        self.advect = Some(AdvectProfile::measure(st, model.d_ref));
         let (cut, max_layers) = self.cell_size(st, model);
         self.grid
             .resize(&st.x[..ns], model.lx, model.lz, cut, max_layers);
@@ -188,20 +264,28 @@ impl Lists {
             .sort(&st.x[..ns], &mut self.perm, &mut self.counts);
         st.permute_small(&self.perm, &mut self.scratch);
         st.x_ref.clone_from(&st.x);
-        self.build_lists(st, model);
+        self.build_lists_sorted(st, model, true);
     }
 
     /// Build the lists from `st.x_ref` without reordering (the order must already be the
     /// cell order of `x_ref`, as after a rebuild or a checkpoint restore).
     pub fn build_lists(&mut self, st: &State, model: &Model) {
+        self.build_lists_sorted(st, model, false);
+    }
+
+    /// `build_lists`; `binned` says the grid already holds the cells of `x_ref` in storage
+    /// order (right after the sort of a rebuild).
+    fn build_lists_sorted(&mut self, st: &State, model: &Model, binned: bool) {
         let ns = st.n_small;
-        let (cut, max_layers) = self.cell_size(st, model);
-        self.grid
-            .resize(&st.x_ref[..ns], model.lx, model.lz, cut, max_layers);
-        // cell_of in storage order (the order is the cell order already)
-        self.grid
-            .sort(&st.x_ref[..ns], &mut self.perm, &mut self.counts);
-        debug_assert!(self.perm.iter().enumerate().all(|(k, &p)| k == p as usize));
+        if !binned {
+            let (cut, max_layers) = self.cell_size(st, model);
+            self.grid
+                .resize(&st.x_ref[..ns], model.lx, model.lz, cut, max_layers);
+            // cell_of in storage order (the order is the cell order already)
+            self.grid
+                .sort(&st.x_ref[..ns], &mut self.perm, &mut self.counts);
+            debug_assert!(self.perm.iter().enumerate().all(|(k, &p)| k == p as usize));
+        }
         self.ss.build(
             &self.grid,
             &st.x_ref[..ns],
@@ -222,6 +306,12 @@ impl Lists {
         }
         self.mark_near(st, model);
         self.common = DVec3::ZERO;
+        self.c_max = (0..st.n()).map(|a| st.radius[a]).fold(0.0, f64::max)
+            + st.radius[..st.n_small].iter().copied().fold(0.0, f64::max);
+        self.u_adv.clear();
+        if let Some(prof) = &self.advect {
+            self.u_adv.extend(st.x_ref.iter().map(|p| prof.at(p.y)));
+        }
         self.rebuilds += 1;
         self.last_build_step = st.step;
         self.built = true;
@@ -289,6 +379,31 @@ impl Lists {
                 }
                 m > half2
             }
+            Rebuild::Advected => {
+                let Some(prof) = &self.advect else {
+                    return true;
+                };
+                let t = (st.step - self.last_build_step) as f64 * self.dt;
+                let shear = prof.g * t * (self.c_max + self.skin);
+                if shear >= self.skin {
+                    return true;
+                }
+                let mut e2 = 0.0f64;
+                let mut m_near = 0.0f64;
+                let mut ydev = 0.0f64;
+                for a in 0..n {
+                    let d = st.x[a] - st.x_ref[a];
+                    let dx = d.x - self.u_adv[a] * t;
+                    e2 = e2.max(dx * dx + d.y * d.y + d.z * d.z);
+                    if self.near[a] {
+                        m_near = m_near.max(d.length_squared());
+                    }
+                    ydev = ydev.max(d.y.abs());
+                }
+                2.0 * e2.sqrt() + shear >= self.skin
+                    || m_near > self.skin * self.skin
+                    || ydev > self.margin
+            }
             Rebuild::MeanFlow => {
                 let c = self.common;
                 let mut sum = DVec3::ZERO;
@@ -353,7 +468,9 @@ impl Lists {
         rebuilds: u64,
         last_build_step: u64,
         common: DVec3,
+        advect: Option<AdvectProfile>,
     ) {
+        self.advect = advect;
         self.build_lists(st, model);
         self.common = common;
         self.stash.clear();

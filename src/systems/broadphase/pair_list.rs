@@ -102,44 +102,21 @@ impl SsList {
         self.cross_start.reserve(n + 1);
         let mut n_cross = 0u32;
         let (nx, ny, nz) = (grid.nx as i32, grid.ny as i32, grid.nz as i32);
-        for i in 0..n {
-            self.start.push(self.nbr.len() as u32);
-            self.cross_start.push(n_cross);
-            self.tmp.clear();
-            let bi = i / block;
-            let xi = x[i];
-            let ri = radius[i];
+        // the particles are stored in cell order: walk the cells, find each cell's forward
+        // neighbour ranges once, then the rows of its particles
+        let mut hood: Vec<(usize, usize, u32, DVec3)> = Vec::with_capacity(13);
+        let mut i = 0usize;
+        while i < n {
             let lin = grid.cell_of[i] as usize;
+            let (_, cell_end) = grid.range(lin);
             let (ix, iy, iz) = grid.unlinear(lin);
-            let mut nin = 0u32;
-            let mut consider =
-                |j: usize, code: u32, shift: DVec3, nbr: &mut Vec<u32>, tmp: &mut Vec<u32>| {
-                    let r = xi - x[j] - shift;
-                    let c = ri + radius[j] + skin;
-                    if r.length_squared() < c * c {
-                        let e = j as u32 | (code << 28);
-                        if j / block == bi {
-                            nbr.push(e);
-                            nin += 1;
-                        } else {
-                            tmp.push(e);
-                        }
-                    }
-                };
-            let (a, b) = grid.range(lin);
-            for j in (i + 1)..b {
-                debug_assert!(j >= a);
-                consider(j, NO_SHIFT, DVec3::ZERO, &mut self.nbr, &mut self.tmp);
-            }
+            hood.clear();
             for &(dx, dy, dz) in &FORWARD {
                 let jy = iy as i32 + dy;
                 if jy < 0 || jy >= ny {
                     continue;
                 }
-                let mut jx = ix as i32 + dx;
-                let mut jz = iz as i32 + dz;
-                let mut sx = 0;
-                let mut sz = 0;
+                let (mut jx, mut jz, mut sx, mut sz) = (ix as i32 + dx, iz as i32 + dz, 0, 0);
                 if jx < 0 {
                     jx += nx;
                     sx = -1;
@@ -154,16 +131,54 @@ impl SsList {
                     jz -= nz;
                     sz = 1;
                 }
-                let shift = DVec3::new(sx as f64 * lx, 0.0, sz as f64 * lz);
-                let code = shift_code(sx, sz);
                 let (a, b) = grid.range(grid.linear(jx as usize, jy as usize, jz as usize));
-                for j in a..b {
-                    consider(j, code, shift, &mut self.nbr, &mut self.tmp);
+                if b > a {
+                    hood.push((
+                        a,
+                        b,
+                        shift_code(sx, sz),
+                        DVec3::new(sx as f64 * lx, 0.0, sz as f64 * lz),
+                    ));
                 }
             }
-            self.nin.push(nin);
-            n_cross += self.tmp.len() as u32;
-            self.nbr.extend_from_slice(&self.tmp);
+            while i < cell_end {
+                self.start.push(self.nbr.len() as u32);
+                self.cross_start.push(n_cross);
+                self.tmp.clear();
+                let bi = i / block;
+                let (b_lo, b_hi) = (bi * block, (bi + 1) * block);
+                let xi = x[i];
+                let ri = radius[i] + skin;
+                let mut nin = 0u32;
+                let mut take =
+                    |j: usize, code: u32, shift: DVec3, nbr: &mut Vec<u32>, tmp: &mut Vec<u32>| {
+                        // SAFETY: j comes from a cell range, within 0..n
+                        let (xj, rj) = unsafe { (*x.get_unchecked(j), *radius.get_unchecked(j)) };
+                        let r = xi - xj - shift;
+                        let c = ri + rj;
+                        if r.length_squared() < c * c {
+                            let e = j as u32 | (code << 28);
+                            if j >= b_lo && j < b_hi {
+                                nbr.push(e);
+                                nin += 1;
+                            } else {
+                                tmp.push(e);
+                            }
+                        }
+                    };
+                for j in (i + 1)..cell_end {
+                    take(j, NO_SHIFT, DVec3::ZERO, &mut self.nbr, &mut self.tmp);
+                }
+                for &(a, b, code, shift) in &hood {
+                    for j in a..b {
+                        take(j, code, shift, &mut self.nbr, &mut self.tmp);
+                    }
+                }
+                self.nin.push(nin);
+                n_cross += self.tmp.len() as u32;
+                self.nbr.extend_from_slice(&self.tmp);
+                i += 1;
+            }
         }
         self.start.push(self.nbr.len() as u32);
         self.cross_start.push(n_cross);

@@ -132,7 +132,7 @@ struct Ctx<'a> {
 }
 
 /// Contacts per batch: the kernel runs over 8 lanes at a time (one AVX-512 register of f64).
-const LANES: usize = 8;
+const LANES: usize = 16;
 
 /// One batch of contacts in structure-of-arrays form.
 #[derive(Clone, Copy)]
@@ -248,26 +248,53 @@ struct BlockOut<'a> {
 
 /// Compute a batch and add its forces in contact order (the order of the list, whatever
 /// the batching, so the sums do not depend on it).
+///
+/// The scan only records the list entry `p` and row `i` of each contact; the pair's geometry
+/// is recomputed here, for contacts only.
 #[inline(always)]
-fn flush<L: Law>(b: &mut Batch, c: &Ctx, o: &mut BlockOut) {
+fn flush<L: Law>(b: &mut Batch, c: &Ctx, ss: &SsRefs, c0: usize, o: &mut BlockOut) {
     let history = <L::T as Tangential>::HISTORY;
     for l in 0..b.n {
-        let (i, j) = (b.i[l] as usize, b.j[l] as usize);
-        let dv = c.v[i] - c.v[j];
-        let rw = c.w[i] * c.radius[i] + c.w[j] * c.radius[j];
-        b.dvx[l] = dv.x;
-        b.dvy[l] = dv.y;
-        b.dvz[l] = dv.z;
-        b.rwx[l] = rw.x;
-        b.rwy[l] = rw.y;
-        b.rwz[l] = rw.z;
-        if history {
-            let h = o.hist[b.p[l] as usize - o.p0];
-            b.hx[l] = h.x;
-            b.hy[l] = h.y;
-            b.hz[l] = h.z;
+        let (i, p) = (b.i[l] as usize, b.p[l] as usize);
+        // SAFETY: p is an entry of row i of this block's list and j one of its partners,
+        // both checked when the list was built.
+        unsafe {
+            let e = *ss.nbr.get_unchecked(p);
+            let j = (e & J_MASK) as usize;
+            debug_assert!(j < c.x.len() && i < c.x.len());
+            let r = *c.x.get_unchecked(i)
+                - *c.x.get_unchecked(j)
+                - *c.shifts.get_unchecked((e >> 28) as usize);
+            let (ri, rj) = (*c.radius.get_unchecked(i), *c.radius.get_unchecked(j));
+            let pm = *ss.start.get_unchecked(i) as usize + *ss.nin.get_unchecked(i) as usize;
+            b.j[l] = j as u32;
+            b.slot[l] = if p >= pm {
+                (*ss.cross_start.get_unchecked(i) as usize - c0 + (p - pm)) as u32
+            } else {
+                u32::MAX
+            };
+            b.rx[l] = r.x;
+            b.ry[l] = r.y;
+            b.rz[l] = r.z;
+            b.r2[l] = r.length_squared();
+            b.rs[l] = ri + rj;
+            let dv = *c.v.get_unchecked(i) - *c.v.get_unchecked(j);
+            let rw = *c.w.get_unchecked(i) * ri + *c.w.get_unchecked(j) * rj;
+            b.dvx[l] = dv.x;
+            b.dvy[l] = dv.y;
+            b.dvz[l] = dv.z;
+            b.rwx[l] = rw.x;
+            b.rwy[l] = rw.y;
+            b.rwz[l] = rw.z;
+            if history {
+                let h = *o.hist.get_unchecked(p - o.p0);
+                b.hx[l] = h.x;
+                b.hy[l] = h.y;
+                b.hz[l] = h.z;
+            }
+            b.pt[l] = (*c.species.get_unchecked(i) as usize * c.ns
+                + *c.species.get_unchecked(j) as usize) as u32;
         }
-        b.pt[l] = (c.species[i] as usize * c.ns + c.species[j] as usize) as u32;
     }
     for l in b.n..LANES {
         b.pt[l] = b.pt[0];
@@ -283,39 +310,47 @@ fn flush<L: Law>(b: &mut Batch, c: &Ctx, o: &mut BlockOut) {
     let mut ti = DVec3::ZERO;
     for l in 0..b.n {
         let (i, j) = (b.i[l] as usize, b.j[l] as usize);
-        if i != cur {
-            o.f[cur - o.i0] += fi;
-            o.t[cur - o.i0] += ti;
-            fi = DVec3::ZERO;
-            ti = DVec3::ZERO;
-            cur = i;
-        }
         let fo = DVec3::new(b.fx[l], b.fy[l], b.fz[l]);
         let co = DVec3::new(b.cx[l], b.cy[l], b.cz[l]);
-        let (ri, rj) = (c.radius[i], c.radius[j]);
-        fi += fo;
-        ti -= co * ri;
-        if b.slot[l] == u32::MAX {
-            o.f[j - o.i0] -= fo;
-            o.t[j - o.i0] -= co * rj;
-        } else {
-            o.xf[b.slot[l] as usize] = fo;
-            o.xt[b.slot[l] as usize] = -(co * rj);
-        }
-        if history {
-            o.hist[b.p[l] as usize - o.p0] = DVec3::new(b.hx[l], b.hy[l], b.hz[l]);
-        }
-        if c.diag {
-            let r = DVec3::new(b.rx[l], b.ry[l], b.rz[l]);
-            let delta = b.rs[l] - b.r2[l].sqrt();
-            o.diag.note(
-                i as u32,
-                j as u32,
-                PartnerKind::Mobile,
-                delta / (2.0 * ri.min(rj)),
-                fo,
-                r,
-            );
+        // SAFETY: i is in this block; j too when the slot is MAX (an in-block pair), else the
+        // slot indexes this block's cross range; p is this block's entry.
+        unsafe {
+            if i != cur {
+                *o.f.get_unchecked_mut(cur - o.i0) += fi;
+                *o.t.get_unchecked_mut(cur - o.i0) += ti;
+                fi = DVec3::ZERO;
+                ti = DVec3::ZERO;
+                cur = i;
+            }
+            let (ri, rj) = (*c.radius.get_unchecked(i), *c.radius.get_unchecked(j));
+            fi += fo;
+            ti -= co * ri;
+            let slot = b.slot[l];
+            if slot == u32::MAX {
+                debug_assert!(j >= o.i0 && j - o.i0 < o.f.len());
+                *o.f.get_unchecked_mut(j - o.i0) -= fo;
+                *o.t.get_unchecked_mut(j - o.i0) -= co * rj;
+            } else {
+                debug_assert!((slot as usize) < o.xf.len());
+                *o.xf.get_unchecked_mut(slot as usize) = fo;
+                *o.xt.get_unchecked_mut(slot as usize) = -(co * rj);
+            }
+            if history {
+                *o.hist.get_unchecked_mut(b.p[l] as usize - o.p0) =
+                    DVec3::new(b.hx[l], b.hy[l], b.hz[l]);
+            }
+            if c.diag {
+                let r = DVec3::new(b.rx[l], b.ry[l], b.rz[l]);
+                let delta = b.rs[l] - b.r2[l].sqrt();
+                o.diag.note(
+                    i as u32,
+                    j as u32,
+                    PartnerKind::Mobile,
+                    delta / (2.0 * ri.min(rj)),
+                    fo,
+                    r,
+                );
+            }
         }
     }
     if b.n > 0 {
@@ -326,6 +361,10 @@ fn flush<L: Law>(b: &mut Batch, c: &Ctx, o: &mut BlockOut) {
 }
 
 /// Evaluate one small–small block: slots `[i0, i1)`.
+///
+/// The scan is branch-free: every entry's index is written into the next free lane, which
+/// only advances for a contact, and an open pair's history is masked to zero (a contact's is
+/// read and rewritten by the flush, which comes later).
 #[inline(always)]
 fn small_block_impl<L: Law>(c: &Ctx, ss: &SsRefs, i0: usize, i1: usize, o: &mut BlockOut) {
     let history = <L::T as Tangential>::HISTORY;
@@ -334,47 +373,51 @@ fn small_block_impl<L: Law>(c: &Ctx, ss: &SsRefs, i0: usize, i1: usize, o: &mut 
     // cross shares of open pairs are zero; contacts overwrite theirs
     o.xf.fill(DVec3::ZERO);
     o.xt.fill(DVec3::ZERO);
+    assert!(
+        ss.start[i1] as usize <= ss.nbr.len()
+            && i1 <= c.x.len()
+            && o.hist.len()
+                >= if history {
+                    ss.start[i1] as usize - o.p0
+                } else {
+                    0
+                }
+    );
     for i in i0..i1 {
         let xi = c.x[i];
         let ri = c.radius[i];
-        let pa = ss.start[i] as usize;
-        let pm = pa + ss.nin[i] as usize;
-        let pb = ss.start[i + 1] as usize;
-        let mut slot = ss.cross_start[i] as usize - c0;
-        // branch-free scan: every entry is written into the next free lane, which only
-        // advances for a contact; an open pair's history is cleared (a contact's is read and
-        // rewritten by the flush, which comes later)
+        let (pa, pb) = (ss.start[i] as usize, ss.start[i + 1] as usize);
         for p in pa..pb {
-            let e = ss.nbr[p];
-            let j = (e & J_MASK) as usize;
-            let r = xi - c.x[j] - c.shifts[(e >> 28) as usize];
-            let rs = ri + c.radius[j];
-            let r2 = r.length_squared();
-            let touching = r2 < rs * rs;
-            let cross = p >= pm;
-            if history {
-                let h = o.hist[p - o.p0];
-                o.hist[p - o.p0] = if touching { h } else { DVec3::ZERO };
-            }
-            let l = b.n;
-            b.i[l] = i as u32;
-            b.j[l] = j as u32;
-            b.p[l] = p as u32;
-            b.slot[l] = if cross { slot as u32 } else { u32::MAX };
-            b.rx[l] = r.x;
-            b.ry[l] = r.y;
-            b.rz[l] = r.z;
-            b.r2[l] = r2;
-            b.rs[l] = rs;
-            slot += cross as usize;
+            // SAFETY: p < start[i1] ≤ nbr.len() (asserted above); j and the image code were
+            // checked when the list was built; hist covers this block's entries.
+            let touching = unsafe {
+                let e = *ss.nbr.get_unchecked(p);
+                let j = (e & J_MASK) as usize;
+                debug_assert!(j < c.x.len());
+                let r = xi - *c.x.get_unchecked(j) - *c.shifts.get_unchecked((e >> 28) as usize);
+                let rs = ri + *c.radius.get_unchecked(j);
+                let touching = r.length_squared() < rs * rs;
+                if history {
+                    let h = o.hist.get_unchecked_mut(p - o.p0);
+                    let keep = (touching as u64).wrapping_neg();
+                    *h = DVec3::new(
+                        f64::from_bits(h.x.to_bits() & keep),
+                        f64::from_bits(h.y.to_bits() & keep),
+                        f64::from_bits(h.z.to_bits() & keep),
+                    );
+                }
+                *b.p.get_unchecked_mut(b.n) = p as u32;
+                *b.i.get_unchecked_mut(b.n) = i as u32;
+                touching
+            };
             b.n += touching as usize;
             if b.n == LANES {
-                flush::<L>(&mut b, c, o);
+                flush::<L>(&mut b, c, ss, c0, o);
             }
         }
     }
     if b.n > 0 {
-        flush::<L>(&mut b, c, o);
+        flush::<L>(&mut b, c, ss, c0, o);
     }
 }
 
