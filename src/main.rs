@@ -78,6 +78,14 @@ enum Command {
         #[arg(long)]
         quiet: bool,
     },
+    /// Write a run's state (checkpoint) as a LAMMPS data file (atom_style sphere, SI units).
+    ExportLammps {
+        scene: PathBuf,
+        /// A run folder or checkpoint file.
+        from: PathBuf,
+        /// The data file to write.
+        out: PathBuf,
+    },
     /// Write the SVG figures of a run or sweep folder.
     Plot { dir: PathBuf },
     /// Particle-steps per second on a developed state, with a breakdown by system.
@@ -191,6 +199,26 @@ fn main() -> ExitCode {
                     }
                     ExitCode::SUCCESS
                 }
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    ExitCode::from(1)
+                }
+            }
+        }
+        Command::ExportLammps { scene, from, out } => {
+            let (s, _) = match load(&scene) {
+                Ok(x) => x,
+                Err(c) => return c,
+            };
+            let path = if from.is_dir() {
+                from.join("checkpoint.bin")
+            } else {
+                from
+            };
+            match granlift::app::export::lammps_data(&s, &path)
+                .and_then(|t| std::fs::write(&out, t).map_err(|e| e.to_string()))
+            {
+                Ok(()) => ExitCode::SUCCESS,
                 Err(e) => {
                     eprintln!("error: {e}");
                     ExitCode::from(1)

@@ -2,6 +2,7 @@
 
 pub mod bench;
 pub mod check;
+pub mod export;
 pub mod plot;
 pub mod probes;
 pub mod run;

@@ -14,7 +14,7 @@ pub fn apply(st: &mut State, model: &Model, g: DVec3) {
         *f = g * mass[*s as usize];
         *t = DVec3::ZERO;
     };
-    if rayon::current_num_threads() > 1 {
+    if crate::systems::parallel_pass(st.n()) {
         st.f.par_iter_mut()
             .zip(st.t.par_iter_mut())
             .zip(st.species.par_iter())

@@ -43,7 +43,7 @@ pub fn kick_drift(st: &mut State, model: &Model) {
         *w += *t * (ii[s] * h);
         *x += *v * dt;
     };
-    if rayon::current_num_threads() > 1 {
+    if crate::systems::parallel_pass(st.n()) {
         st.x.par_iter_mut()
             .zip(st.v.par_iter_mut())
             .zip(st.w.par_iter_mut())
@@ -70,7 +70,7 @@ pub fn kick(st: &mut State, model: &Model) {
         *v += *f * (im[s] * h);
         *w += *t * (ii[s] * h);
     };
-    if rayon::current_num_threads() > 1 {
+    if crate::systems::parallel_pass(st.n()) {
         st.v.par_iter_mut()
             .zip(st.w.par_iter_mut())
             .zip(st.f.par_iter().zip(st.t.par_iter()))

@@ -460,6 +460,7 @@ impl Lists {
 
     /// Rebuild the lists from `st.x_ref` exactly as they were, then put the exported
     /// histories back (checkpoint restore).
+    #[allow(clippy::too_many_arguments)]
     pub fn restore(
         &mut self,
         st: &State,

@@ -583,7 +583,7 @@ pub fn compute<L: Law>(
                 *tj += xt[s as usize];
             }
         };
-        if rayon::current_num_threads() > 1 {
+        if crate::systems::parallel_pass(ns_small) {
             f[..ns_small]
                 .par_iter_mut()
                 .zip(t[..ns_small].par_iter_mut())

@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# Throughput of granlift and LAMMPS on the same developed chute25 state, on this machine, in
+# one go: 1 thread / 1 MPI rank, then 2 threads / 2 MPI ranks.
+#
+#   benches/vs_lammps.sh [RUN_DIR_OR_CHECKPOINT] [STEPS]
+#
+# The state defaults to runs/chute25 (a finished or interrupted `granlift run
+# scenes/chute25.ron`); without one, a developed state is made first (--warmup-from-scratch:
+# 8 s of flow, about 30 min on 2 cores). Needs: cargo, and `apt-get install lammps` (Debian's
+# package has GRANULAR and MPI).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+STATE=${1:-runs/chute25}
+STEPS=${2:-3000}
+WORK=benches/lammps/work
+mkdir -p "$WORK"
+cargo build --release --quiet
+BIN=target/release/granlift
+command -v lmp >/dev/null || { echo "LAMMPS not found: sudo apt-get install lammps" >&2; exit 2; }
+if [ ! -e "$STATE" ] || { [ -d "$STATE" ] && [ ! -e "$STATE/checkpoint.bin" ]; }; then
+    echo "no developed state at $STATE: developing one (8 s of flow)" >&2
+    "$BIN" run scenes/chute25.ron --out runs/chute25_bench_state --duration 8.0 --quiet
+    STATE=runs/chute25_bench_state
+fi
+"$BIN" export-lammps scenes/chute25.ron "$STATE" "$WORK/chute25.data"
+N=16000
+echo "machine: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs), $(nproc) cores; $STEPS steps from $STATE"
+gl() { "$BIN" bench scenes/chute25.ron --from "$STATE" --steps "$STEPS" --threads "$1" --json 2>/dev/null | python3 -c 'import json,sys; print(json.load(sys.stdin)["particle_steps_per_s"])'; }
+lm() {
+    local np=$1 log="$WORK/log.$1"
+    if [ "$np" = 1 ]; then
+        (cd "$WORK" && lmp -in ../chute25.in -var data chute25.data -var steps "$STEPS" -log "log.$np" -screen none)
+    else
+        (cd "$WORK" && mpirun --allow-run-as-root --oversubscribe -np "$np" lmp -in ../chute25.in -var data chute25.data -var steps "$STEPS" -log "log.$np" -screen none)
+    fi
+    # Loop time of T on P procs for S steps with A atoms
+    python3 - "$log" "$N" <<'PY'
+import re, sys
+text = open(sys.argv[1]).read()
+m = re.findall(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms", text)
+t, p, s, a = m[-1]
+print(int(sys.argv[2]) * int(s) / float(t))
+PY
+}
+printf "%-28s %16s %16s %8s\n" "" "granlift" "LAMMPS" "ratio"
+for k in 1 2; do
+    g=$(gl $k)
+    l=$(lm $k)
+    python3 -c "import sys; g,l=float('$g'),float('$l'); print(f'{\"$k thread(s) / MPI rank(s)\":<28} {g:16.4e} {l:16.4e} {g/l:8.2f}')"
+done
+echo "(particle-steps/s counting the 16,000 mobile particles for both codes)"

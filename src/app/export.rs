@@ -1,0 +1,87 @@
+//! `granlift export-lammps`: a run's state as a LAMMPS data file (`atom_style sphere`, SI
+//! units), so LAMMPS can start from exactly the same particles (benches/vs_lammps.sh).
+//! Atom types: 1 mobile bed particles, 2 glued base spheres, 3 the intruder. Ids are
+//! renumbered 1..n (mobile first, in id order, then glued). Contact histories are not
+//! exported.
+
+use crate::output::checkpoint;
+use crate::scene::Scene;
+use crate::state::wrap_point;
+use std::fmt::Write;
+
+/// The data file text for the checkpoint at `ck_path` of `scene`.
+pub fn lammps_data(scene: &Scene, ck_path: &std::path::Path) -> Result<String, String> {
+    let model = crate::scene::resolve(scene);
+    let radius = |s: u8| {
+        model
+            .species
+            .get(s as usize)
+            .map(|p| p.radius)
+            .unwrap_or(0.0)
+    };
+    let ck = checkpoint::read(ck_path, &radius).map_err(|e| e.to_string())?;
+    let st = &ck.state;
+    let n = st.n() + st.glued.len();
+    let top = (0..st.n())
+        .map(|a| st.x[a].y + st.radius[a])
+        .fold(0.0, f64::max);
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "LAMMPS data file from granlift {} (scene {}, step {})\n",
+        env!("CARGO_PKG_VERSION"),
+        scene.name,
+        st.step
+    );
+    let _ = writeln!(s, "{n} atoms\n3 atom types\n");
+    let _ = writeln!(
+        s,
+        "0 {:e} xlo xhi\n{:e} {:e} ylo yhi\n0 {:e} zlo zhi\n",
+        model.lx,
+        -0.001,
+        (2.0 * top).max(0.5),
+        model.lz
+    );
+    let _ = writeln!(s, "Atoms # sphere\n");
+    let mut order: Vec<usize> = (0..st.n()).collect();
+    order.sort_by_key(|&a| st.id[a]);
+    let intr = model.intruder_species.map(|i| i as u8);
+    let mut tag = 0usize;
+    for &a in &order {
+        tag += 1;
+        let sp = &model.species[st.species[a] as usize];
+        let ty = if Some(st.species[a]) == intr { 3 } else { 1 };
+        let x = wrap_point(st.x[a], model.lx, model.lz);
+        let _ = writeln!(
+            s,
+            "{tag} {ty} {:e} {:e} {:e} {:e} {:e}",
+            sp.diameter, sp.density, x.x, x.y, x.z
+        );
+    }
+    for g in 0..st.glued.len() {
+        tag += 1;
+        let sp = &model.species[st.glued.species[g] as usize];
+        let x = st.glued.x[g];
+        let _ = writeln!(
+            s,
+            "{tag} 2 {:e} {:e} {:e} {:e} {:e}",
+            sp.diameter, sp.density, x.x, x.y, x.z
+        );
+    }
+    let _ = writeln!(s, "\nVelocities\n");
+    let mut tag = 0usize;
+    for &a in &order {
+        tag += 1;
+        let (v, w) = (st.v[a], st.w[a]);
+        let _ = writeln!(
+            s,
+            "{tag} {:e} {:e} {:e} {:e} {:e} {:e}",
+            v.x, v.y, v.z, w.x, w.y, w.z
+        );
+    }
+    for _ in 0..st.glued.len() {
+        tag += 1;
+        let _ = writeln!(s, "{tag} 0 0 0 0 0 0");
+    }
+    Ok(s)
+}
