@@ -98,18 +98,25 @@ pub struct PairType {
 pub fn pair_types(scene: &Scene, model: &Model) -> Vec<PairType> {
     let ns = model.ns();
     let mut mobile = vec![false; ns];
+    // how many mobile particles each species has (a lone particle meets no other of its kind)
+    let mut count = vec![0usize; ns];
     let mut glued = vec![false; ns];
     let idx = |n: &str| scene.species.iter().position(|s| s.name == n);
-    if let Some(b) = scene.bed.as_ref().and_then(|b| idx(&b.species)) {
-        mobile[b] = true;
+    if let Some(b) = scene.bed.as_ref() {
+        if let Some(i) = idx(&b.species) {
+            mobile[i] = true;
+            count[i] += b.count;
+        }
     }
     for p in &scene.particles {
         if let Some(i) = idx(&p.species) {
             mobile[i] = true;
+            count[i] += 1;
         }
     }
     if let Some(i) = model.intruder_species {
         mobile[i] = true;
+        count[i] += 1;
     }
     for g in &scene.glued {
         if let Some(i) = idx(&g.species) {
@@ -135,8 +142,8 @@ pub fn pair_types(scene: &Scene, model: &Model) -> Vec<PairType> {
             continue;
         }
         for b in a..ns {
-            // a single intruder never meets another intruder
-            if mobile[b] && !(a == b && Some(a) == model.intruder_species) {
+            // a lone particle never meets another of its species
+            if mobile[b] && !(a == b && count[a] < 2) {
                 let m = sp[a].mass * sp[b].mass / (sp[a].mass + sp[b].mass);
                 push(
                     format!("{}–{}", sp[a].name, sp[b].name),
