@@ -11,15 +11,14 @@
 //! 3. A particle far above the bed (the cell grid caps its layers) and a particle faster than
 //!    the skin allows per step (the list is rebuilt before the forces, so no contact is
 //!    missed).
-//! (The 5 m/s impact on a glued base sphere is in `tests/collisions.rs`; dt beyond the
-//! stability limit in `tests/reliability.rs`.)
+//!
+//! The 5 m/s impact on a glued base sphere is in `tests/collisions.rs`; dt beyond the
+//! stability limit in `tests/reliability.rs`.
 
 mod common;
 use common::*;
 
 fn three_particle_scene(integrator: &str) -> String {
-    let e: f64 = 0.5;
-    let _ = e;
     format!(
         "Scene(name: \"three\", domain: Domain(lx: 0.06, lz: 0.04), gravity: Gravity(g: 9.81, theta_deg: 0.0),
          species: [Species(name: \"grain\", diameter: 0.0005, density: 2500.0), Species(name: \"big\", diameter: 0.01, density: 2500.0)],

@@ -102,11 +102,11 @@ pub fn pair_types(scene: &Scene, model: &Model) -> Vec<PairType> {
     let mut count = vec![0usize; ns];
     let mut glued = vec![false; ns];
     let idx = |n: &str| scene.species.iter().position(|s| s.name == n);
-    if let Some(b) = scene.bed.as_ref() {
-        if let Some(i) = idx(&b.species) {
-            mobile[i] = true;
-            count[i] += b.count;
-        }
+    if let Some(b) = scene.bed.as_ref()
+        && let Some(i) = idx(&b.species)
+    {
+        mobile[i] = true;
+        count[i] += b.count;
     }
     for p in &scene.particles {
         if let Some(i) = idx(&p.species) {
