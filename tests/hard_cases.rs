@@ -86,18 +86,16 @@ fn three_particle_test_synchronized_passes_and_common_verlet_fails() {
     // (a) KE at 0.03 s and 0.06 s within 1 % of the closed-form table (both integrators)
     let table = [(30_000, 1.0732e-13), (60_000, 1.0536e-12)];
     let sync = run_three_particle("Synchronized");
-    for (r, name) in [(&sync, "synchronized")] {
-        assert!(
-            (r.ke_30k / table[0].1 - 1.0).abs() < 0.01,
-            "{name}: KE(0.03 s) = {}",
-            r.ke_30k
-        );
-        assert!(
-            (r.ke_60k / table[1].1 - 1.0).abs() < 0.01,
-            "{name}: KE(0.06 s) = {}",
-            r.ke_60k
-        );
-    }
+    assert!(
+        (sync.ke_30k / table[0].1 - 1.0).abs() < 0.01,
+        "synchronized: KE(0.03 s) = {}",
+        sync.ke_30k
+    );
+    assert!(
+        (sync.ke_60k / table[1].1 - 1.0).abs() < 0.01,
+        "synchronized: KE(0.06 s) = {}",
+        sync.ke_60k
+    );
     // (b) release before 0.16 s at 65°–78°; (c) k_n δ/(m g) < 2; (d) below y = 0.01 m at 0.2 s
     let (t, angle) = sync.release.expect("the grain leaves the spheres");
     assert!(
