@@ -77,6 +77,9 @@ enum Command {
         cache: Option<PathBuf>,
         #[arg(long)]
         quiet: bool,
+        /// Print the run folders and stop.
+        #[arg(long)]
+        plan: bool,
     },
     /// Write a run's state (checkpoint) as a LAMMPS data file (atom_style sphere, SI units).
     ExportLammps {
@@ -85,6 +88,20 @@ enum Command {
         from: PathBuf,
         /// The data file to write.
         out: PathBuf,
+    },
+    /// Reports: `speed-error` runs the chute at several time steps, integrators and skins and
+    /// writes docs/speed-vs-error.md and .svg.
+    Report {
+        /// Which report (speed-error).
+        what: String,
+        /// Base scene.
+        #[arg(long, default_value = "scenes/sweeps/quick_base.ron")]
+        scene: PathBuf,
+        /// Output folder.
+        #[arg(long, default_value = "docs")]
+        out: PathBuf,
+        #[arg(long)]
+        quiet: bool,
     },
     /// Write the SVG figures of a run or sweep folder.
     Plot { dir: PathBuf },
@@ -171,6 +188,7 @@ fn main() -> ExitCode {
             threads,
             cache,
             quiet,
+            plan,
         } => {
             let stem = sweep
                 .file_stem()
@@ -182,6 +200,7 @@ fn main() -> ExitCode {
                 .unwrap_or(1);
             let threads = threads.unwrap_or((cores / jobs.max(1)).max(1));
             let opts = granlift::app::sweep::SweepOptions {
+                plan,
                 out: out.clone(),
                 jobs,
                 threads,
@@ -197,6 +216,27 @@ fn main() -> ExitCode {
                             std::fs::read_to_string(out.join("sweep.csv")).unwrap_or_default()
                         );
                     }
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    ExitCode::from(1)
+                }
+            }
+        }
+        Command::Report {
+            what,
+            scene,
+            out,
+            quiet,
+        } => {
+            if what != "speed-error" {
+                eprintln!("error: unknown report `{what}`; available: speed-error");
+                return ExitCode::from(2);
+            }
+            match granlift::app::speed_error::report(&scene, &out, quiet) {
+                Ok(_) => {
+                    println!("{}", out.join("speed-vs-error.md").display());
                     ExitCode::SUCCESS
                 }
                 Err(e) => {

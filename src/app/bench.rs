@@ -31,6 +31,8 @@ pub struct BenchResult {
     pub mean_ux_m_s: f64,
     /// Seconds per section.
     pub breakdown_s: std::collections::BTreeMap<String, f64>,
+    /// Peak resident memory of the process [MB] (Linux VmHWM).
+    pub peak_rss_mb: Option<f64>,
     #[serde(skip)]
     pub table: String,
 }
@@ -103,8 +105,17 @@ pub fn bench(sim: &mut Sim, steps: u64) -> BenchResult {
         start_time_s: t_start,
         mean_ux_m_s: sim.state.v.iter().map(|v| v.x).sum::<f64>() / n.max(1) as f64,
         breakdown_s: sim.timers.pairs(wall).into_iter().collect(),
+        peak_rss_mb: peak_rss_mb(),
         table: sim.timers.table(wall),
     }
+}
+
+/// Peak resident set size of this process [MB], from /proc/self/status (Linux).
+pub fn peak_rss_mb() -> Option<f64> {
+    let s = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = s.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb / 1024.0)
 }
 
 /// The human-readable report.
@@ -112,7 +123,7 @@ pub fn report(r: &BenchResult) -> String {
     format!(
         "granlift bench: scene {}, {} particles, {} steps from t = {:.3} s on {} thread(s)\n\
          {:.4e} particle-steps/s ({:.3} s wall)\n\
-         neighbours/particle {:.2} (half list), contacts/particle {:.2}, {} rebuilds ({:.1} steps each), mean u_x {:.3} m/s\n{}",
+         neighbours/particle {:.2} (half list), contacts/particle {:.2}, {} rebuilds ({:.1} steps each), mean u_x {:.3} m/s, peak RSS {:.0} MB\n{}",
         r.scene,
         r.particles,
         r.steps,
@@ -125,6 +136,7 @@ pub fn report(r: &BenchResult) -> String {
         r.rebuilds,
         r.steps_per_rebuild,
         r.mean_ux_m_s,
+        r.peak_rss_mb.unwrap_or(f64::NAN),
         r.table
     )
 }

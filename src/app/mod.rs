@@ -7,4 +7,5 @@ pub mod plot;
 pub mod probes;
 pub mod run;
 pub mod scene_diff;
+pub mod speed_error;
 pub mod sweep;

@@ -99,6 +99,8 @@ impl Case {
 /// Sweep options from the command line.
 #[derive(Debug, Clone)]
 pub struct SweepOptions {
+    /// Only print the run folders (developed states, references, cases) and stop.
+    pub plan: bool,
     pub out: PathBuf,
     pub jobs: usize,
     pub threads: usize,
@@ -184,6 +186,19 @@ pub fn ref_scene(sw: &Sweep, base: &Scene, theta: f64, seed: u64, y0: f64) -> Sc
         y: Some(y0),
         start: Some(sw.develop),
         histogram_bin_pa: 50.0,
+    });
+    // Fig. 3: σ_yy and T against the CG radius at y0 (radii that fit the box)
+    let half = 0.5 * base.domain.lx.min(base.domain.lz);
+    let w_d: Vec<f64> = [0.25, 0.5, 0.75, 1.0, 1.5, 2.0, 3.0, 4.0]
+        .into_iter()
+        .filter(|w| w * dp + dp < half)
+        .collect();
+    s.probes.w_study = Some(WStudy {
+        y: y0,
+        w_d,
+        every: sw.probe_every,
+        centres: 4,
+        start: Some(sw.develop),
     });
     s
 }
@@ -397,6 +412,18 @@ pub fn run_sweep(path: &Path, opts: &SweepOptions) -> Result<Vec<LiftResult>, St
         let s = dev_scene(&sw, &base, theta, seed);
         (cache.join(format!("dev_{}", hash_of(&s))), s)
     };
+    if opts.plan {
+        for &(th, seed) in &pairs {
+            println!("develop {}", dev_dir(th, seed).0.display());
+        }
+        for c in &all {
+            println!(
+                "case {}",
+                opts.out.join(format!("case_{}", c.tag())).display()
+            );
+        }
+        return Ok(vec![]);
+    }
     let mut jobs = vec![];
     for &(th, seed) in &pairs {
         let (dir, s) = dev_dir(th, seed);

@@ -1,0 +1,372 @@
+//! `granlift report speed-error`: what a faster setting costs in accuracy.
+//!
+//! Every setting (time step, integrator, skin) is run from the same developed state of the
+//! small chute (`scenes/sweeps/quick_base.ron`, developed for 1 s) and compared with the finest
+//! setting (dt = 1e-5 s, velocity Verlet, skin 0.4 d_p):
+//! - restitution: a bed–bed head-on collision at 1 m/s started at 16 phases within a step;
+//!   mean and largest |e − e_exact| (e_exact = 0.880034);
+//! - profiles: bulk φ, mean u_x and the CG pressure at mid-height, averaged over 0.3 s;
+//! - lift: F_lift/(m_I g_y) of d_I = 2 d_p and 8 d_p intruders inserted into the same state,
+//!   averaged over 0.3 s after 0.1 s (with its block-averaging standard error);
+//! - wall time and particle-steps/s of the profile run.
+//!
+//! Two runs of the finest dt that differ only in the skin follow different trajectories
+//! (summation order) and show the statistical noise floor of these short averages.
+
+use crate::lift::stats::block_average;
+use crate::output::checkpoint::{Checkpoint, CheckpointMeta};
+use crate::probe::cg_profiles::plane_grid;
+use crate::probe::frame::frame_of;
+use crate::probe::slab::{SlabAccumulator, surface_and_bulk};
+use crate::scene::schema::*;
+use crate::sim::Sim;
+use std::path::Path;
+use std::time::Instant;
+
+/// One setting.
+#[derive(Debug, Clone, Copy)]
+pub struct Setting {
+    pub dt: f64,
+    pub sync: bool,
+    pub skin: f64,
+}
+
+/// Measured figures of one setting.
+#[derive(Debug, Clone, Default)]
+pub struct Row {
+    pub label: String,
+    pub e_mean_err: f64,
+    pub e_max_err: f64,
+    pub phi: f64,
+    pub ux: f64,
+    pub p_mid: f64,
+    pub lift2: (f64, f64),
+    pub lift8: (f64, f64),
+    pub wall_s: f64,
+    pub psps: f64,
+    pub failed: Option<String>,
+}
+
+fn scene_with(base: &Scene, s: Setting) -> Scene {
+    let mut sc = base.clone();
+    sc.time.dt = s.dt;
+    sc.time.unsafe_dt = true;
+    sc.time.integrator = if s.sync {
+        Integrator::Synchronized
+    } else {
+        Integrator::VelocityVerlet
+    };
+    sc.neighbour.skin = Some(s.skin);
+    sc
+}
+
+fn checkpoint_of(sim: &mut Sim) -> Checkpoint {
+    let history = sim.lists.export_history(&sim.state);
+    Checkpoint {
+        meta: CheckpointMeta {
+            version: crate::output::checkpoint::VERSION,
+            scene_hash: String::new(),
+            step: sim.state.step,
+            n: sim.state.n(),
+            n_small: sim.state.n_small,
+            n_glued: sim.state.glued.len(),
+            n_history: history.len(),
+            rebuilds: sim.lists.rebuilds,
+            last_build_step: sim.lists.last_build_step,
+            common: [0.0; 3],
+            advect: sim.lists.advect.clone(),
+            spring_force: 0.0,
+            streams: Default::default(),
+            observers: serde_json::Value::Null,
+            wall_s: 0.0,
+        },
+        state: sim.state.clone(),
+        history,
+    }
+}
+
+/// Restitution of a bed–bed collision at 1 m/s for 16 start phases: (mean |Δe|, max |Δe|).
+fn restitution_errors(s: Setting) -> Result<(f64, f64), String> {
+    let (mut sum, mut max) = (0.0f64, 0.0f64);
+    for k in 0..16 {
+        let phase = (k as f64 + 0.5) / 16.0;
+        let gap = (1.0 - phase) * s.dt;
+        let text = format!(
+            "Scene(name: \"e\", domain: Domain(lx: 0.3, lz: 0.3), gravity: Gravity(g: 0.0, theta_deg: 0.0),
+             species: [Species(name: \"a\", diameter: 0.005, density: 2500.0)],
+             contact: Contact(normal: Hertz(k_n: 6.41e4), damping: Eq8(gamma_n: 23.01), tangential: Eq9History(k_t: 18314.285714285714, gamma_t: 11.505, mu: 0.5)),
+             particles: [Particle(species: \"a\", position: (0.1, 0.1, 0.1), velocity: (0.5, 0.0, 0.0)), Particle(species: \"a\", position: ({:e}, 0.1, 0.1), velocity: (-0.5, 0.0, 0.0))],
+             time: Time(dt: {:e}, duration: 1.0, unsafe_dt: true, integrator: {}), neighbour: Neighbour(skin: {:e}))",
+            0.105 + gap,
+            s.dt,
+            if s.sync { "Synchronized" } else { "VelocityVerlet" },
+            s.skin
+        );
+        let (scene, _, _) =
+            crate::scene::load_text(Path::new("<speed-error>"), text).map_err(|e| e.message)?;
+        let mut sim = Sim::new(scene).map_err(|e| e.0)?;
+        let mut touched = false;
+        for _ in 0..20_000 {
+            sim.step(false);
+            let d = 0.005
+                - (sim.state.x[sim.state.slot_of_id[1] as usize]
+                    - sim.state.x[sim.state.slot_of_id[0] as usize])
+                    .length();
+            if d > 0.0 {
+                touched = true;
+            } else if touched {
+                break;
+            }
+        }
+        let v = sim.state.v[sim.state.slot_of_id[1] as usize].x
+            - sim.state.v[sim.state.slot_of_id[0] as usize].x;
+        let err = (v - 0.8800343807891734).abs();
+        sum += err;
+        max = max.max(err);
+    }
+    Ok((sum / 16.0, max))
+}
+
+fn profile_run(
+    base: &Scene,
+    ck: &Checkpoint,
+    s: Setting,
+) -> Result<(f64, f64, f64, f64, f64), String> {
+    let scene = scene_with(base, s);
+    let mut sim = Sim::warm_start(scene, ck).map_err(|e| e.0)?;
+    let steps = (0.3 / s.dt).round() as u64;
+    let every = ((0.005 / s.dt).round() as u64).max(1);
+    let mut slab = SlabAccumulator::for_state(0.0025, &sim.state, 0.0);
+    let (mut p_sum, mut p_n) = (0.0, 0usize);
+    let t0 = Instant::now();
+    for k in 1..=steps {
+        let diag = k % every == 0;
+        sim.step(diag);
+        if diag {
+            if let Err(d) =
+                crate::systems::watchdog::check(&sim.scene, &sim.model, &sim.state, &sim.forces)
+            {
+                return Err(format!(
+                    "unstable: {}",
+                    d.message.chars().take(80).collect::<String>()
+                ));
+            }
+            slab.sample(&sim.state, &sim.model, sim.time(), sim.model.gravity.y);
+            let f = frame_of(&sim);
+            for c in plane_grid(4, sim.model.lx, sim.model.lz, 0.045) {
+                p_sum += f.at(c, 0.005).pressure();
+                p_n += 1;
+            }
+        }
+    }
+    let wall = t0.elapsed().as_secs_f64();
+    let rows = slab.rows(sim.model.lx * sim.model.lz);
+    let (_, phi) = surface_and_bulk(&rows, 0.0, 0.005).unwrap_or((0.0, f64::NAN));
+    let ux = sim.state.v.iter().map(|v| v.x).sum::<f64>() / sim.state.n() as f64;
+    Ok((
+        phi,
+        ux,
+        p_sum / p_n.max(1) as f64,
+        wall,
+        sim.state.n() as f64 * steps as f64 / wall,
+    ))
+}
+
+fn lift_run(
+    base: &Scene,
+    ck: &Checkpoint,
+    s: Setting,
+    d_over_dp: f64,
+) -> Result<(f64, f64), String> {
+    let mut scene = scene_with(base, s);
+    scene.intruder = Some(Intruder {
+        diameter: 0.005 * d_over_dp,
+        density: 2500.0,
+        y0: 0.045,
+        k_s: 80.0,
+        x: None,
+        z: None,
+    });
+    let mut sim = Sim::warm_start(scene, ck).map_err(|e| e.0)?;
+    let skip = (0.1 / s.dt).round() as u64;
+    let steps = (0.4 / s.dt).round() as u64;
+    let every = ((1e-4 / s.dt).round() as u64).max(1);
+    let mut fs = vec![];
+    for k in 1..=steps {
+        sim.step(false);
+        if k > skip && k % every == 0 {
+            fs.push(sim.spring_force);
+        }
+    }
+    let d = 0.005 * d_over_dp;
+    let weight = 2500.0 * std::f64::consts::PI * d * d * d / 6.0 * sim.model.gravity.y.abs();
+    let (m, se, _, _) = block_average(&fs).ok_or("too few samples")?;
+    Ok((1.0 - m / weight, se / weight))
+}
+
+/// Run the report; writes `<out>/speed-vs-error.md` and `<out>/speed-vs-error.svg`.
+pub fn report(base_path: &Path, out: &Path, quiet: bool) -> Result<Vec<Row>, String> {
+    let (base, _, _) = crate::scene::load(base_path).map_err(|e| e.message)?;
+    if !quiet {
+        eprintln!("speed-error: developing {} for 1 s", base.name);
+    }
+    let mut dev = Sim::new(base.clone()).map_err(|e| e.0)?;
+    for _ in 0..(1.0 / dev.model.dt).round() as u64 {
+        dev.step(false);
+    }
+    let ck = checkpoint_of(&mut dev);
+    let mut settings = vec![];
+    for dt in [1e-5, 2e-5, 3e-5, 5e-5] {
+        for sync in [false, true] {
+            settings.push(Setting {
+                dt,
+                sync,
+                skin: 0.002,
+            });
+        }
+    }
+    settings.push(Setting {
+        dt: 1e-5,
+        sync: false,
+        skin: 0.001,
+    });
+    settings.push(Setting {
+        dt: 1e-5,
+        sync: false,
+        skin: 0.003,
+    });
+    let mut rows = vec![];
+    for s in settings {
+        let label = format!(
+            "dt {:.0e} s, {}, skin {} mm",
+            s.dt,
+            if s.sync {
+                "synchronized"
+            } else {
+                "velocity Verlet"
+            },
+            s.skin * 1e3
+        );
+        if !quiet {
+            eprintln!("speed-error: {label}");
+        }
+        let mut r = Row {
+            label,
+            ..Default::default()
+        };
+        let res = (|| -> Result<(), String> {
+            let (em, ex) = restitution_errors(s)?;
+            r.e_mean_err = em;
+            r.e_max_err = ex;
+            let (phi, ux, p, wall, psps) = profile_run(&base, &ck, s)?;
+            (r.phi, r.ux, r.p_mid, r.wall_s, r.psps) = (phi, ux, p, wall, psps);
+            r.lift2 = lift_run(&base, &ck, s, 2.0)?;
+            r.lift8 = lift_run(&base, &ck, s, 8.0)?;
+            Ok(())
+        })();
+        if let Err(e) = res {
+            r.failed = Some(e);
+        }
+        rows.push(r);
+    }
+    write(out, &rows)?;
+    Ok(rows)
+}
+
+fn write(out: &Path, rows: &[Row]) -> Result<(), String> {
+    std::fs::create_dir_all(out).map_err(|e| e.to_string())?;
+    let f = &rows[0];
+    let rel = |a: f64, b: f64| if b != 0.0 { (a - b) / b } else { f64::NAN };
+    let mut md = String::from("# Speed against error\n\n");
+    md += &format!(
+        "Generated by `granlift report speed-error` (granlift {}) on this machine, 1 thread. Every setting starts from the same developed state of \
+         `scenes/sweeps/quick_base.ron` (2,000 particles, developed 1 s); profiles are averaged over 0.3 s, lift forces over 0.3 s after 0.1 s. \
+         Errors are relative to the first row (dt = 1e-5 s, velocity Verlet, skin 2 mm). The two skin rows only change the summation order, \
+         so their differences from the first row are the statistical noise of these short averages: smaller differences elsewhere are not \
+         resolved.\n\n",
+        env!("CARGO_PKG_VERSION")
+    );
+    md += "| setting | particle-steps/s | wall (s) | mean \\|Δe\\| | max \\|Δe\\| | φ | Δφ/φ | u_x (m/s) | Δu_x/u_x | P mid (Pa) | ΔP/P | lift d=2 | lift d=8 |\n";
+    md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    for r in rows {
+        if let Some(e) = &r.failed {
+            md += &format!(
+                "| {} | — | — | — | — | — | — | — | — | — | — | — | {} |\n",
+                r.label,
+                e.replace('|', "/")
+            );
+            continue;
+        }
+        md += &format!(
+            "| {} | {:.3e} | {:.1} | {:.1e} | {:.1e} | {:.4} | {:+.2e} | {:.4} | {:+.2e} | {:.1} | {:+.2e} | {:.2} ± {:.2} | {:.3} ± {:.3} |\n",
+            r.label,
+            r.psps,
+            r.wall_s,
+            r.e_mean_err,
+            r.e_max_err,
+            r.phi,
+            rel(r.phi, f.phi),
+            r.ux,
+            rel(r.ux, f.ux),
+            r.p_mid,
+            rel(r.p_mid, f.p_mid),
+            r.lift2.0,
+            r.lift2.1,
+            r.lift8.0,
+            r.lift8.1
+        );
+    }
+    md += "\n![speed against error](speed-vs-error.svg)\n";
+    crate::output::atomic::write_atomic(&out.join("speed-vs-error.md"), md.as_bytes())
+        .map_err(|e| e.to_string())?;
+    use crate::app::plot::{Figure, Series, draw};
+    use plotters::style::RGBColor;
+    let pts = |sync: bool, f: &dyn Fn(&Row) -> f64| -> Vec<(f64, f64, f64)> {
+        rows.iter()
+            .filter(|r| {
+                r.failed.is_none()
+                    && r.label
+                        .contains(if sync { "synchronized" } else { "Verlet" })
+            })
+            .map(|r| (r.psps / 1e6, f(r), 0.0))
+            .collect()
+    };
+    let fig = Figure {
+        title: "Speed against error (relative to dt = 1e-5 s)".into(),
+        x_label: "million particle-steps/s (1 thread)".into(),
+        y_label: "relative error".into(),
+        series: vec![
+            Series::Points {
+                label: "|Δu_x|/u_x, velocity Verlet".into(),
+                xy: pts(false, &|r| rel(r.ux, f.ux).abs()),
+                color: RGBColor(0, 0, 0),
+                filled: true,
+            },
+            Series::Points {
+                label: "|Δu_x|/u_x, synchronized".into(),
+                xy: pts(true, &|r| rel(r.ux, f.ux).abs()),
+                color: RGBColor(0, 0, 0),
+                filled: false,
+            },
+            Series::Points {
+                label: "mean |Δe|, velocity Verlet".into(),
+                xy: pts(false, &|r| r.e_mean_err),
+                color: RGBColor(200, 30, 30),
+                filled: true,
+            },
+            Series::Points {
+                label: "mean |Δe|, synchronized".into(),
+                xy: pts(true, &|r| r.e_mean_err),
+                color: RGBColor(200, 30, 30),
+                filled: false,
+            },
+            Series::Points {
+                label: "|ΔP|/P, velocity Verlet".into(),
+                xy: pts(false, &|r| rel(r.p_mid, f.p_mid).abs()),
+                color: RGBColor(30, 90, 200),
+                filled: true,
+            },
+        ],
+    };
+    draw(&out.join("speed-vs-error.svg"), &fig)
+}
