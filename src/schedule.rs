@@ -2,14 +2,19 @@
 //!
 //! ```text
 //!   integrate.kick_drift   v += F/m dt/2, ω += τ/I dt/2, x += v dt
+//!   gravity                F = m g, τ = 0
 //!   periodic.wrap          ┐ only when the rebuild test fires: wrap x, z into the box,
 //!   broadphase.rebuild     ┘ reorder along the cell curve, rebuild the lists
-//!   gravity                F = m g, τ = 0
 //!   contact                pair forces and torques (sphere–sphere, glued, walls)
 //!   tether                 F_y += −k_s (y − y0)             (only with an intruder)
-//!   integrate.kick         v += F/m dt/2, ω += τ/I dt/2
+//!   integrate.kick         cross-block force shares, then v += F/m dt/2, ω += τ/I dt/2
 //! then, at their cadences (driven by the runner): probes → output → checkpoint.
 //! ```
+//!
+//! When nothing observes the state between two steps, `integrate.kick` of one step and
+//! `integrate.kick_drift`, `gravity` and the rebuild test of the next run as one pass over
+//! the particles ([`Sim::step_fused`]): the same operations in the same order, so the
+//! results are bit-identical to the unfused sequence.
 //!
 //! The scene decides which systems exist: no intruder → no tether system; the contact law
 //! is chosen once and monomorphised; probes exist only if configured.
@@ -21,8 +26,8 @@ use crate::systems::{contact, gravity, integrate, tether};
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum System {
     KickDrift,
-    Broadphase,
     Gravity,
+    Broadphase,
     Contact,
     Tether,
     Kick,
@@ -51,8 +56,8 @@ impl Schedule {
     pub fn for_scene(has_tether: bool) -> Schedule {
         let mut systems = vec![
             System::KickDrift,
-            System::Broadphase,
             System::Gravity,
+            System::Broadphase,
             System::Contact,
         ];
         if has_tether {
@@ -72,10 +77,12 @@ impl Schedule {
     }
 }
 
-/// Run one system.
-pub fn run_system(sim: &mut Sim, s: System, diag: bool) {
+/// Run one system; `fuse` lets the closing kick start the next step (see the module doc).
+pub fn run_system(sim: &mut Sim, s: System, diag: bool, fuse: bool) {
     let t0 = std::time::Instant::now();
     match s {
+        // already done by the previous step's fused kick
+        System::KickDrift | System::Gravity if sim.started => {}
         System::KickDrift => integrate::kick_drift(&mut sim.state, &sim.model),
         System::Broadphase => {
             if sim.lists.needs_rebuild(&sim.state, sim.model.rebuild) {
@@ -94,18 +101,31 @@ pub fn run_system(sim: &mut Sim, s: System, diag: bool) {
             &mut sim.forces,
             diag,
         ),
-        System::Tether => sim.spring_force = tether::apply(&mut sim.state, &sim.tethers),
-        System::Kick => integrate::kick(&mut sim.state, &sim.model),
+        System::Tether => {
+            (sim.spring_force, sim.tether_y) = tether::apply(&mut sim.state, &sim.tethers)
+        }
+        System::Kick => {
+            let mode = if fuse {
+                integrate::Finish::KickAndStart {
+                    g_next: sim.model.gravity_at(sim.state.step + 1),
+                }
+            } else {
+                integrate::Finish::Kick
+            };
+            integrate::finish(&mut sim.state, &mut sim.lists, &sim.model, mode);
+        }
     }
     sim.timers.add(s.name(), t0.elapsed());
 }
 
-/// One full step.
-pub fn step(sim: &mut Sim, diag: bool) {
+/// One full step; with `fuse` the state is left mid-way into the next step (only
+/// [`step`] again may follow, no observer).
+pub fn step(sim: &mut Sim, diag: bool, fuse: bool) {
     for k in 0..sim.schedule.systems.len() {
         let s = sim.schedule.systems[k];
-        run_system(sim, s, diag);
+        run_system(sim, s, diag, fuse);
     }
+    sim.started = fuse;
     sim.state.step += 1;
 }
 
@@ -113,6 +133,12 @@ pub fn step(sim: &mut Sim, diag: bool) {
 pub fn prime(sim: &mut Sim) {
     let systems: Vec<System> = sim.schedule.force_systems().collect();
     for s in systems {
-        run_system(sim, s, true);
+        run_system(sim, s, true, false);
     }
+    integrate::finish(
+        &mut sim.state,
+        &mut sim.lists,
+        &sim.model,
+        integrate::Finish::Gather,
+    );
 }

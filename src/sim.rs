@@ -31,6 +31,11 @@ pub struct Sim {
     pub spring_force: f64,
     /// What a warm start with insertion did.
     pub inserted: Option<crate::world::insert::Insertion>,
+    /// The next step's opening kick, drift and gravity are done (a fused step ended); the
+    /// state is not synchronous and must not be observed.
+    pub started: bool,
+    /// The intruder's height at the last force evaluation [m].
+    pub tether_y: f64,
 }
 
 impl Sim {
@@ -72,6 +77,8 @@ impl Sim {
             tethers,
             spring_force: 0.0,
             inserted: None,
+            started: false,
+            tether_y: 0.0,
         }
     }
 
@@ -194,9 +201,16 @@ impl Sim {
         Ok(sim)
     }
 
-    /// Advance one step; `diag` fills contact diagnostics and records.
+    /// Advance one step; `diag` fills contact diagnostics and records. The state is
+    /// synchronous afterwards (x, v, ω, F of the same step).
     pub fn step(&mut self, diag: bool) {
-        schedule::step(self, diag);
+        schedule::step(self, diag, false);
+    }
+
+    /// Advance one step and start the next in the same pass (faster); the state is not
+    /// observable until a [`Sim::step`] follows.
+    pub fn step_fused(&mut self, diag: bool) {
+        schedule::step(self, diag, true);
     }
 
     /// Simulated time [s].

@@ -65,8 +65,12 @@ pub fn prepare(scene: &Scene, from: Option<&Path>, warmup_s: f64) -> Result<Sim,
         None => Sim::new(scene.clone()).map_err(|e| e.to_string())?,
     };
     let warm = (warmup_s / sim.model.dt).round() as u64;
-    for _ in 0..warm {
-        sim.step(false);
+    for k in 0..warm {
+        if k + 1 == warm {
+            sim.step(false);
+        } else {
+            sim.step_fused(false);
+        }
     }
     Ok(sim)
 }
@@ -82,7 +86,12 @@ pub fn bench(sim: &mut Sim, steps: u64) -> BenchResult {
     let t0 = Instant::now();
     for k in 0..steps {
         let diag = (sim.state.step + 1).is_multiple_of(every) || k + 1 == steps;
-        sim.step(diag);
+        // the contact counts do not need a synchronous state; only the last step does
+        if k + 1 == steps {
+            sim.step(diag);
+        } else {
+            sim.step_fused(diag);
+        }
         if diag {
             contacts += sim.forces.contacts();
             samples += 1;

@@ -328,6 +328,23 @@ impl Runner<'_> {
         }
     }
 
+    /// Whether anything reads the state at the end of step `step` (then that step must
+    /// leave a synchronous state, see [`crate::schedule`]). Must cover every branch of
+    /// [`Runner::observe`] that reads positions, velocities or forces.
+    fn observes(&self, step: u64, total: u64) -> bool {
+        let sc = &self.scene.output;
+        let settle = self.sim.model.settle_steps;
+        step == total
+            || step.is_multiple_of(sc.thermo_every)
+            || (step >= self.profile_start && step.is_multiple_of(sc.profiles.every))
+            || sc
+                .frames
+                .as_ref()
+                .is_some_and(|f| step.is_multiple_of(f.every))
+            || self.pcfg.due(step)
+            || (settle > 0 && step == settle)
+    }
+
     fn observe(&mut self, diag: bool) -> Result<(), RunError> {
         let step = self.sim.state.step;
         let out = self.scene.output.clone();
@@ -345,9 +362,10 @@ impl Runner<'_> {
         }
         if let Some(t) = self.streams.tether.as_mut()
             && step.is_multiple_of(sc.tether_every)
-            && let Some(s) = self.sim.intruder_slot()
+            && self.sim.intruder_slot().is_some()
         {
-            let y = self.sim.state.x[s].y;
+            // the height the spring force was computed at (x may already be drifted)
+            let y = self.sim.tether_y;
             t.row(&[
                 format!("{:.10e}", self.sim.time()),
                 format!("{y:e}"),
@@ -785,7 +803,19 @@ impl Runner<'_> {
             let diag = next.is_multiple_of(sc.output.thermo_every)
                 || next.is_multiple_of(watch_every)
                 || self.pcfg.due(next);
-            self.sim.step(diag);
+            // decided before the step, so that a step whose end is observed is not fused
+            let interrupted = self.interrupt.load(Ordering::Relaxed)
+                || self
+                    .opts
+                    .stop_after_steps
+                    .is_some_and(|n| session_steps + 1 >= n);
+            let ck_due =
+                interrupted || last_ck.elapsed().as_secs_f64() >= sc.output.checkpoint_wall_s;
+            if diag || ck_due || self.observes(next, total) {
+                self.sim.step(diag);
+            } else {
+                self.sim.step_fused(diag);
+            }
             session_steps += 1;
             let t_obs = Instant::now();
             if next.is_multiple_of(watch_every)
@@ -806,12 +836,7 @@ impl Runner<'_> {
             if next.is_multiple_of(200) {
                 progress.update(next, self.sim.time(), t_end, "");
             }
-            let interrupted = self.interrupt.load(Ordering::Relaxed)
-                || self
-                    .opts
-                    .stop_after_steps
-                    .is_some_and(|n| session_steps >= n);
-            if interrupted || last_ck.elapsed().as_secs_f64() >= sc.output.checkpoint_wall_s {
+            if ck_due {
                 // checkpoints only from a watchdog-clean state
                 if let Err(d) =
                     watchdog::check(&sc, &self.sim.model, &self.sim.state, &self.sim.forces)

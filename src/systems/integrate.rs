@@ -3,7 +3,8 @@
 //!
 //! 1. [`kick_drift`]: v ← v + (F/m) dt/2, ω ← ω + (τ/I) dt/2, x ← x + v dt
 //! 2. (forces at the new positions, with the half-step velocities)
-//! 3. [`kick`]: v ← v + (F/m) dt/2, ω ← ω + (τ/I) dt/2
+//! 3. [`finish`]: v ← v + (F/m) dt/2, ω ← ω + (τ/I) dt/2 (after gathering the cross-block
+//!    force shares; fused with step 1 of the next step when nothing observes in between)
 //!
 //! I = 2/5 m r². The synchronized variant differs only in the contact kinematics (see
 //! [`crate::systems::contact::kernel`]); the update order here is the same for both.
@@ -22,12 +23,6 @@ type KickDriftItem<'a> = (
     ),
     &'a u8,
 );
-/// (v, ω), (F, τ), species of one particle, as zipped by the kick loop.
-type KickItem<'a> = (
-    ((&'a mut DVec3, &'a mut DVec3), (&'a DVec3, &'a DVec3)),
-    &'a u8,
-);
-
 fn per_species(model: &Model) -> (&[f64], &[f64]) {
     (&model.sp_inv_mass, &model.sp_inv_inertia)
 }
@@ -61,27 +56,124 @@ pub fn kick_drift(st: &mut State, model: &Model) {
     }
 }
 
-/// Second half kick.
-pub fn kick(st: &mut State, model: &Model) {
+/// What [`finish`] does after gathering the cross-block force shares.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Finish {
+    /// Gather only (the forces of a fresh start).
+    Gather,
+    /// Gather and the closing half kick of the step.
+    Kick,
+    /// Gather, the closing half kick, and the next step's opening half kick, drift and
+    /// gravity (F = m g_next, τ = 0), with the rebuild test of the new positions: one pass
+    /// over the particles instead of four. The operations and their order per particle are
+    /// those of `kick`, `kick_drift` and `gravity::apply`, so the bits do not depend on
+    /// whether a step was fused.
+    KickAndStart { g_next: DVec3 },
+}
+
+/// Particles per chunk of the parallel finish (fixed, so the MeanFlow sum does not depend on
+/// the thread count).
+const FINISH_CHUNK: usize = 4096;
+
+/// The end of a step: cross-block force shares, half kick, and optionally the next step's
+/// start (see [`Finish`]).
+pub fn finish(
+    st: &mut State,
+    lists: &mut crate::systems::broadphase::Lists,
+    model: &Model,
+    mode: Finish,
+) {
+    use crate::systems::broadphase::Accum;
     let (im, ii) = per_species(model);
     let h = 0.5 * model.dt;
-    let body = |(((v, w), (f, t)), s): KickItem| {
-        let s = *s as usize;
-        *v += *f * (im[s] * h);
-        *w += *t * (ii[s] * h);
+    let dt = model.dt;
+    let n = st.n();
+    let ns = st.n_small;
+    let kind = model.rebuild;
+    let t_next = lists.elapsed(st.step + 1);
+    let mass = &model.sp_mass;
+    let chunks = n.div_ceil(FINISH_CHUNK).max(1);
+    let State {
+        x,
+        v,
+        w,
+        f,
+        t,
+        species,
+        x_ref,
+        ..
+    } = st;
+    let ss = &lists.ss;
+    let gather = !ss.cross_f.is_empty();
+    let lists_ref: &crate::systems::broadphase::Lists = lists;
+    let chunk = |c: usize,
+                 x: &mut [DVec3],
+                 v: &mut [DVec3],
+                 w: &mut [DVec3],
+                 f: &mut [DVec3],
+                 t: &mut [DVec3]|
+     -> Accum {
+        let a0 = c * FINISH_CHUNK;
+        let mut acc = Accum::default();
+        for k in 0..x.len() {
+            let a = a0 + k;
+            if gather && a < ns {
+                for &s in
+                    &ss.gather_slot[ss.gather_start[a] as usize..ss.gather_start[a + 1] as usize]
+                {
+                    f[k] -= ss.cross_f[s as usize];
+                    t[k] += ss.cross_t[s as usize];
+                }
+            }
+            if mode == Finish::Gather {
+                continue;
+            }
+            let sp = species[a] as usize;
+            v[k] += f[k] * (im[sp] * h);
+            w[k] += t[k] * (ii[sp] * h);
+            if let Finish::KickAndStart { g_next } = mode {
+                v[k] += f[k] * (im[sp] * h);
+                w[k] += t[k] * (ii[sp] * h);
+                x[k] += v[k] * dt;
+                f[k] = g_next * mass[sp];
+                t[k] = DVec3::ZERO;
+                lists_ref.accumulate(kind, a, x[k] - x_ref[a], t_next, &mut acc);
+            }
+        }
+        acc
     };
-    if crate::systems::parallel_pass(st.n()) {
-        st.v.par_iter_mut()
-            .zip(st.w.par_iter_mut())
-            .zip(st.f.par_iter().zip(st.t.par_iter()))
-            .zip(st.species.par_iter())
-            .with_min_len(4096)
-            .for_each(body);
+    let mut total = Accum::default();
+    if crate::systems::parallel_pass(n) {
+        let parts: Vec<Accum> = x
+            .par_chunks_mut(FINISH_CHUNK)
+            .zip(v.par_chunks_mut(FINISH_CHUNK))
+            .zip(w.par_chunks_mut(FINISH_CHUNK))
+            .zip(
+                f.par_chunks_mut(FINISH_CHUNK)
+                    .zip(t.par_chunks_mut(FINISH_CHUNK)),
+            )
+            .enumerate()
+            .map(|(c, (((x, v), w), (f, t)))| chunk(c, x, v, w, f, t))
+            .collect();
+        for p in &parts {
+            total.merge(p);
+        }
     } else {
-        st.v.iter_mut()
-            .zip(st.w.iter_mut())
-            .zip(st.f.iter().zip(st.t.iter()))
-            .zip(st.species.iter())
-            .for_each(body);
+        for c in 0..chunks {
+            let (a, b) = (c * FINISH_CHUNK, ((c + 1) * FINISH_CHUNK).min(n));
+            let p = chunk(
+                c,
+                &mut x[a..b],
+                &mut v[a..b],
+                &mut w[a..b],
+                &mut f[a..b],
+                &mut t[a..b],
+            );
+            total.merge(&p);
+        }
+    }
+    if matches!(mode, Finish::KickAndStart { .. }) {
+        let r = lists.decide(kind, &total, n, t_next);
+        lists.set_precomputed(r);
     }
 }

@@ -12,15 +12,16 @@ pub struct TetherSpec {
     pub y0: f64,
 }
 
-/// Add the spring forces; returns the spring force F_s,y of the first tether [N].
-pub fn apply(st: &mut State, tethers: &[TetherSpec]) -> f64 {
-    let mut first = 0.0;
+/// Add the spring forces; returns the spring force F_s,y [N] and the height [m] of the first
+/// tethered particle.
+pub fn apply(st: &mut State, tethers: &[TetherSpec]) -> (f64, f64) {
+    let mut first = (0.0, 0.0);
     for (k, t) in tethers.iter().enumerate() {
         let s = st.slot_of_id[t.id as usize] as usize;
         let fs = -t.k_s * (st.x[s].y - t.y0);
         st.f[s].y += fs;
         if k == 0 {
-            first = fs;
+            first = (fs, st.x[s].y);
         }
     }
     first

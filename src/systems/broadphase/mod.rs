@@ -86,6 +86,25 @@ impl AdvectProfile {
     }
 }
 
+/// Running maxima (and the sum, for MeanFlow) of the rebuild test.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Accum {
+    pub m: f64,
+    pub near: f64,
+    pub ydev: f64,
+    pub sum: DVec3,
+}
+
+impl Accum {
+    /// Combine two partial accumulations (maxima and a sum in a fixed order).
+    pub fn merge(&mut self, o: &Accum) {
+        self.m = self.m.max(o.m);
+        self.near = self.near.max(o.near);
+        self.ydev = self.ydev.max(o.ydev);
+        self.sum += o.sum;
+    }
+}
+
 /// All neighbour lists and their bookkeeping.
 #[derive(Debug, Default)]
 pub struct Lists {
@@ -117,6 +136,8 @@ pub struct Lists {
     u_adv: Vec<f64>,
     /// Largest contact distance between mobile particles [m].
     c_max: f64,
+    /// The rebuild verdict already computed for the coming step (fused integration).
+    precomputed: Option<bool>,
     /// Vertical travel allowed to particles far from immobile objects [m].
     margin: f64,
     /// Time step [s].
@@ -315,6 +336,7 @@ impl Lists {
         self.rebuilds += 1;
         self.last_build_step = st.step;
         self.built = true;
+        self.precomputed = None;
     }
 
     /// Cell size (the largest small–small cutoff plus the skin) and the cap on the number of
@@ -365,63 +387,79 @@ impl Lists {
     ///   displacement (any common c bounds pair-distance changes by the skin), plus
     ///   |x − x_ref| > skin for particles near glued spheres or walls (which do not move), plus
     ///   a vertical travel above `margin` for the others (they could reach the base).
+    /// - `Advected`: see [`crate::scene::schema::Rebuild::Advected`], with the same near and
+    ///   margin rules.
     pub fn needs_rebuild(&mut self, st: &State, kind: Rebuild) -> bool {
+        if let Some(r) = self.precomputed.take() {
+            return r;
+        }
         if !self.built {
             return true;
         }
-        let half2 = 0.25 * self.skin * self.skin;
-        let n = st.n();
+        let t = self.elapsed(st.step);
+        let mut acc = Accum::default();
+        for a in 0..st.n() {
+            self.accumulate(kind, a, st.x[a] - st.x_ref[a], t, &mut acc);
+        }
+        self.decide(kind, &acc, st.n(), t)
+    }
+
+    /// Time since the last build at step `step` [s].
+    #[inline]
+    pub fn elapsed(&self, step: u64) -> f64 {
+        step.saturating_sub(self.last_build_step) as f64 * self.dt
+    }
+
+    /// Add particle `a` with displacement `d` = x − x_ref to the rebuild test.
+    #[inline(always)]
+    pub fn accumulate(&self, kind: Rebuild, a: usize, d: DVec3, t: f64, acc: &mut Accum) {
         match kind {
-            Rebuild::Displacement => {
-                let mut m = 0.0f64;
-                for a in 0..n {
-                    m = m.max((st.x[a] - st.x_ref[a]).length_squared());
+            Rebuild::Displacement => acc.m = acc.m.max(d.length_squared()),
+            Rebuild::MeanFlow => {
+                acc.sum += d;
+                acc.m = acc.m.max((d - self.common).length_squared());
+                if self.near[a] {
+                    acc.near = acc.near.max(d.length_squared());
                 }
-                m > half2
+                acc.ydev = acc.ydev.max(d.y.abs());
+            }
+            Rebuild::Advected => {
+                let dx = d.x - self.u_adv[a] * t;
+                acc.m = acc.m.max(dx * dx + d.y * d.y + d.z * d.z);
+                if self.near[a] {
+                    acc.near = acc.near.max(d.length_squared());
+                }
+                acc.ydev = acc.ydev.max(d.y.abs());
+            }
+        }
+    }
+
+    /// The verdict of the rebuild test from the accumulated particles (updates the MeanFlow
+    /// common displacement).
+    pub fn decide(&mut self, kind: Rebuild, acc: &Accum, n: usize, t: f64) -> bool {
+        if !self.built {
+            return true;
+        }
+        let s = self.skin;
+        match kind {
+            Rebuild::Displacement => acc.m > 0.25 * s * s,
+            Rebuild::MeanFlow => {
+                self.common = acc.sum / n.max(1) as f64;
+                acc.m > 0.25 * s * s || acc.near > s * s || acc.ydev > self.margin
             }
             Rebuild::Advected => {
                 let Some(prof) = &self.advect else {
                     return true;
                 };
-                let t = (st.step - self.last_build_step) as f64 * self.dt;
-                let shear = prof.g * t * (self.c_max + self.skin);
-                if shear >= self.skin {
-                    return true;
-                }
-                let mut e2 = 0.0f64;
-                let mut m_near = 0.0f64;
-                let mut ydev = 0.0f64;
-                for a in 0..n {
-                    let d = st.x[a] - st.x_ref[a];
-                    let dx = d.x - self.u_adv[a] * t;
-                    e2 = e2.max(dx * dx + d.y * d.y + d.z * d.z);
-                    if self.near[a] {
-                        m_near = m_near.max(d.length_squared());
-                    }
-                    ydev = ydev.max(d.y.abs());
-                }
-                2.0 * e2.sqrt() + shear >= self.skin
-                    || m_near > self.skin * self.skin
-                    || ydev > self.margin
-            }
-            Rebuild::MeanFlow => {
-                let c = self.common;
-                let mut sum = DVec3::ZERO;
-                let mut m = 0.0f64;
-                let mut ydev = 0.0f64;
-                for a in 0..n {
-                    let d = st.x[a] - st.x_ref[a];
-                    sum += d;
-                    m = m.max((d - c).length_squared());
-                    if self.near[a] {
-                        m = m.max(0.25 * d.length_squared());
-                    }
-                    ydev = ydev.max(d.y.abs());
-                }
-                self.common = sum / n.max(1) as f64;
-                m > half2 || ydev > self.margin
+                let shear = prof.g * t * (self.c_max + s);
+                2.0 * acc.m.sqrt() + shear >= s || acc.near > s * s || acc.ydev > self.margin
             }
         }
+    }
+
+    /// Store the verdict computed by a fused integration pass for the next broadphase.
+    pub fn set_precomputed(&mut self, rebuild: bool) {
+        self.precomputed = Some(rebuild);
     }
 
     /// Every non-zero contact history as (owner id, partner key, ξ) — the state part of the

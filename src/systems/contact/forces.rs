@@ -5,8 +5,9 @@
 //! 1. small–small pairs, block by block (blocks of `Neighbour::block` slots, in parallel):
 //!    a block owns the forces of its slots; a pair whose partner lies in another block writes
 //!    the partner's share into a buffer slot;
-//! 2. the buffered shares, gathered per particle in slot order (in parallel per particle);
-//! 3. pairs with glued spheres and large particles, then walls (serial, list order).
+//! 2. pairs with glued spheres and large particles, then walls (serial, list order);
+//! 3. (after the tether) the buffered shares, gathered per particle in slot order by
+//!    [`crate::systems::integrate::finish`].
 //!
 //! With `diag` the pass also counts contacts, finds the largest overlap and records every
 //! contact's force and branch vector for the coarse-graining probes.
@@ -574,30 +575,7 @@ pub fn compute<L: Law>(
             run_block(b, d);
         }
     }
-    // gather the cross shares, per particle in slot order
-    let (gs, gslot, xf, xt) = (&ss.gather_start, &ss.gather_slot, &ss.cross_f, &ss.cross_t);
-    if !xf.is_empty() {
-        let gather = |(j, (fj, tj)): (usize, (&mut DVec3, &mut DVec3))| {
-            for &s in &gslot[gs[j] as usize..gs[j + 1] as usize] {
-                *fj -= xf[s as usize];
-                *tj += xt[s as usize];
-            }
-        };
-        if crate::systems::parallel_pass(ns_small) {
-            f[..ns_small]
-                .par_iter_mut()
-                .zip(t[..ns_small].par_iter_mut())
-                .enumerate()
-                .with_min_len(1024)
-                .for_each(gather);
-        } else {
-            f[..ns_small]
-                .iter_mut()
-                .zip(t[..ns_small].iter_mut())
-                .enumerate()
-                .for_each(gather);
-        }
-    }
+    // the cross shares are gathered per particle by `integrate::finish`, in slot order
     // serial pass: glued spheres, large particles, walls
     let d = &mut work.diags[nblocks];
     let mut dummy = DVec3::ZERO;

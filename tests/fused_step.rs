@@ -1,0 +1,78 @@
+//! The fused end-of-step pass (`Sim::step_fused`) runs the same floating-point operations in
+//! the same order as the unfused systems, so a run must not change by a single bit when steps
+//! are fused. Checked on the quick chute (walls, glued base, an intruder on its tether, list
+//! rebuilds, settling then tilting gravity) with both integrators.
+
+mod common;
+use common::*;
+
+fn quick(integrator: &str) -> String {
+    let text = std::fs::read_to_string("scenes/quick.ron").unwrap();
+    assert!(text.contains("dt:") && text.contains("time:"));
+    text.replacen("dt:", &format!("integrator: {integrator}, dt:"), 1)
+        .replacen(
+            "time:",
+            "intruder: Intruder(diameter: 0.01, density: 2500.0, y0: 0.04), time:",
+            1,
+        )
+}
+
+fn compare(integrator: &str) {
+    let text = quick(integrator);
+    let mut a = sim(&text);
+    let mut b = sim(&text);
+    // across the end of settling (gravity changes direction) and several rebuilds
+    let settle = a.model.settle_steps;
+    let n = settle + 3000;
+    let mut start = settle.saturating_sub(3000);
+    for _ in 0..start {
+        a.step(false);
+        b.step(false);
+    }
+    let r0 = a.lists.rebuilds;
+    for k in 0..(n - start) {
+        a.step(false);
+        // fused runs, broken by an unfused step now and then (observer steps)
+        if k % 997 == 0 || k + 1 == n - start {
+            b.step(false);
+        } else {
+            b.step_fused(false);
+        }
+    }
+    start = n;
+    assert!(
+        a.lists.rebuilds >= r0 + 2,
+        "only {} rebuilds",
+        a.lists.rebuilds - r0
+    );
+    assert_eq!(a.state.step, start);
+    assert_eq!(b.lists.rebuilds, a.lists.rebuilds);
+    for k in 0..a.state.n() {
+        assert_eq!(a.state.id[k], b.state.id[k]);
+        for (p, q) in [
+            (a.state.x[k], b.state.x[k]),
+            (a.state.v[k], b.state.v[k]),
+            (a.state.w[k], b.state.w[k]),
+            (a.state.f[k], b.state.f[k]),
+            (a.state.t[k], b.state.t[k]),
+        ] {
+            assert_eq!(
+                p.to_array().map(f64::to_bits),
+                q.to_array().map(f64::to_bits),
+                "slot {k}"
+            );
+        }
+    }
+    assert_eq!(a.spring_force.to_bits(), b.spring_force.to_bits());
+    assert_eq!(a.tether_y.to_bits(), b.tether_y.to_bits());
+}
+
+#[test]
+fn fused_steps_are_bit_identical_velocity_verlet() {
+    compare("VelocityVerlet");
+}
+
+#[test]
+fn fused_steps_are_bit_identical_synchronized() {
+    compare("Synchronized");
+}
