@@ -47,6 +47,19 @@ fn compare(integrator: &str) {
     );
     assert_eq!(a.state.step, start);
     assert_eq!(b.lists.rebuilds, a.lists.rebuilds);
+    let touching = a
+        .state
+        .t
+        .iter()
+        .filter(|t| t.length_squared() > 0.0)
+        .count();
+    assert!(touching > 1000, "only {touching} particles in contact");
+    assert_same(&a, &b);
+}
+
+/// Every particle's x, v, ω, F, τ and the tether state agree to the bit.
+fn assert_same(a: &granlift::sim::Sim, b: &granlift::sim::Sim) {
+    assert_eq!(a.state.n(), b.state.n());
     for k in 0..a.state.n() {
         assert_eq!(a.state.id[k], b.state.id[k]);
         for (p, q) in [
@@ -75,4 +88,40 @@ fn fused_steps_are_bit_identical_velocity_verlet() {
 #[test]
 fn fused_steps_are_bit_identical_synchronized() {
     compare("Synchronized");
+}
+
+/// The parallel finish pass (from 2 × 4096 particles on) and the parallel contact pass
+/// against one thread, on a bed with contacts everywhere: the fixed chunking keeps every sum
+/// in the same order, so 1 and 2 threads agree to the bit.
+#[test]
+fn fused_steps_are_bit_identical_for_1_and_2_threads() {
+    let text = std::fs::read_to_string("scenes/scaling/chute_16k.ron").unwrap();
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let mut s = sim(&text);
+            // the bottom of the falling lattice reaches the base and packs: contacts,
+            // cross-block shares and rebuilds
+            for _ in 0..4000 {
+                s.step_fused(false);
+            }
+            s.step(false);
+            s
+        })
+    };
+    let (a, b) = (run(1), run(2));
+    assert!(a.state.n() >= 2 * 4096);
+    assert!(a.lists.rebuilds >= 2, "only {} rebuilds", a.lists.rebuilds);
+    assert_eq!(b.lists.rebuilds, a.lists.rebuilds);
+    let touching = a
+        .state
+        .t
+        .iter()
+        .filter(|t| t.length_squared() > 0.0)
+        .count();
+    assert!(touching > 1000, "only {touching} particles in contact");
+    assert_same(&a, &b);
 }

@@ -383,3 +383,35 @@ fn frames_open_in_independent_readers() {
     }
     let _ = std::fs::remove_dir_all(out);
 }
+
+/// A checkpoint written before the Advected rebuild test existed has no mean-flow profile:
+/// starting from it (`bench --from`, `run --from`) must rebuild once and go on, not index
+/// an empty profile (this panicked once).
+#[test]
+fn a_checkpoint_without_advect_profile_starts_cleanly() {
+    let a = tmp("noadvect");
+    run_to_end(&a, &["--duration", "0.01"]);
+    let ck = granlift::output::checkpoint::read(&a.join("checkpoint.bin"), &|s| {
+        [0.0025, 0.005, 0.005][s as usize]
+    })
+    .unwrap();
+    let mut meta = ck.meta.clone();
+    meta.advect = None;
+    let old = a.join("old.bin");
+    std::fs::write(
+        &old,
+        granlift::output::checkpoint::encode(&meta, &ck.state, &ck.history),
+    )
+    .unwrap();
+    let o = granlift(&[
+        "bench",
+        "scenes/tests/resume.ron",
+        "--from",
+        old.to_str().unwrap(),
+        "--steps",
+        "50",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let _ = std::fs::remove_dir_all(a);
+}

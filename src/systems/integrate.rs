@@ -143,7 +143,9 @@ pub fn finish(
         acc
     };
     let mut total = Accum::default();
-    if crate::systems::parallel_pass(n) {
+    // heavier than a plain kick (gather, drift, gravity, rebuild test): worth a parallel
+    // region from two chunks on
+    if n >= 2 * FINISH_CHUNK && rayon::current_num_threads() > 1 {
         let parts: Vec<Accum> = x
             .par_chunks_mut(FINISH_CHUNK)
             .zip(v.par_chunks_mut(FINISH_CHUNK))

@@ -330,8 +330,11 @@ impl Lists {
         self.c_max = (0..st.n()).map(|a| st.radius[a]).fold(0.0, f64::max)
             + st.radius[..st.n_small].iter().copied().fold(0.0, f64::max);
         self.u_adv.clear();
-        if let Some(prof) = &self.advect {
-            self.u_adv.extend(st.x_ref.iter().map(|p| prof.at(p.y)));
+        match &self.advect {
+            Some(prof) => self.u_adv.extend(st.x_ref.iter().map(|p| prof.at(p.y))),
+            // no profile yet (first build, or a checkpoint without one): zeros keep the
+            // rebuild test in bounds; `decide` then asks for a rebuild, which measures one
+            None => self.u_adv.resize(st.n(), 0.0),
         }
         self.rebuilds += 1;
         self.last_build_step = st.step;
