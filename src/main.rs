@@ -120,6 +120,10 @@ enum Command {
         /// Untimed warm-up before the timed steps [s of simulated time].
         #[arg(long, default_value_t = 0.0)]
         warmup: f64,
+        /// Start from a smaller run's state tiled over this scene's wider box (the scaling
+        /// scenes; the run folder's scene.ron says the source box). Give a warm-up.
+        #[arg(long, conflicts_with = "from")]
+        tile_from: Option<PathBuf>,
         /// Print one JSON object instead of the table.
         #[arg(long)]
         json: bool,
@@ -304,12 +308,22 @@ fn main() -> ExitCode {
             threads,
             from,
             warmup,
+            tile_from,
             json,
         } => {
-            let (s, _) = match load(&scene) {
+            let (mut s, _) = match load(&scene) {
                 Ok(x) => x,
                 Err(c) => return c,
             };
+            if let Some(src) = &tile_from {
+                match granlift::app::tile::tiled_scene(&s, src) {
+                    Ok(t) => s = t,
+                    Err(e) => {
+                        eprintln!("error: {e}");
+                        return ExitCode::from(2);
+                    }
+                }
+            }
             let pool = match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
                 Ok(p) => p,
                 Err(e) => {
@@ -319,6 +333,10 @@ fn main() -> ExitCode {
             };
             let res = pool.install(|| {
                 let mut sim = granlift::app::bench::prepare(&s, from.as_deref(), warmup)?;
+                drop(s);
+                // the tiled particle list has done its job; keep it out of the memory figure
+                sim.scene.particles = Vec::new();
+                sim.scene.glued = Vec::new();
                 Ok::<_, String>(granlift::app::bench::bench(&mut sim, steps))
             });
             match res {

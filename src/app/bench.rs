@@ -31,7 +31,8 @@ pub struct BenchResult {
     pub mean_ux_m_s: f64,
     /// Seconds per section.
     pub breakdown_s: std::collections::BTreeMap<String, f64>,
-    /// Peak resident memory of the process [MB] (Linux VmHWM).
+    /// Peak resident memory of the process during the timed steps [MB] (Linux VmHWM, reset
+    /// before the timed steps, so set-up transients such as a scene's particle list are out).
     pub peak_rss_mb: Option<f64>,
     #[serde(skip)]
     pub table: String,
@@ -83,6 +84,7 @@ pub fn bench(sim: &mut Sim, steps: u64) -> BenchResult {
     let t_start = sim.time();
     let mut contacts = 0u64;
     let mut samples = 0u64;
+    reset_peak_rss();
     let t0 = Instant::now();
     for k in 0..steps {
         let diag = (sim.state.step + 1).is_multiple_of(every) || k + 1 == steps;
@@ -117,6 +119,12 @@ pub fn bench(sim: &mut Sim, steps: u64) -> BenchResult {
         peak_rss_mb: peak_rss_mb(),
         table: sim.timers.table(wall),
     }
+}
+
+/// Reset the peak resident set size to the current one (Linux: `5` into clear_refs); a no-op
+/// where that is not available.
+pub fn reset_peak_rss() {
+    let _ = std::fs::write("/proc/self/clear_refs", "5");
 }
 
 /// Peak resident set size of this process [MB], from /proc/self/status (Linux).

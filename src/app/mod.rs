@@ -9,3 +9,4 @@ pub mod run;
 pub mod scene_diff;
 pub mod speed_error;
 pub mod sweep;
+pub mod tile;

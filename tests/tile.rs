@@ -1,0 +1,67 @@
+//! `bench --tile-from`: a developed periodic flow replicated over a wider box is the same
+//! flow. Every copy of a particle sees the same neighbourhood (its images), so the copies move
+//! together; they drift apart only by roundoff (positions carry a different offset), which a
+//! dense flow amplifies by about e per contact time; over 200 steps (≈ 2 t_c) that stays
+//! below 1e-9 m.
+
+mod common;
+use common::*;
+use std::path::Path;
+use std::process::Command;
+
+#[test]
+fn a_tiled_flow_moves_like_its_source_tile() {
+    let dir = std::env::temp_dir().join(format!("granlift-test-{}-tile", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let o = Command::new(env!("CARGO_BIN_EXE_granlift"))
+        .current_dir(root)
+        .args([
+            "run",
+            "scenes/quick.ron",
+            "--quiet",
+            "--duration",
+            "0.32",
+            "--out",
+        ])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(root.join("scenes/quick.ron"))
+        .unwrap()
+        .replace("Domain(lx: 0.05, lz: 0.05)", "Domain(lx: 0.1, lz: 0.15)");
+    let big = scene(&text);
+    let tiled = granlift::app::tile::tiled_scene(&big, &dir).unwrap();
+    let n = 2000;
+    assert_eq!(tiled.particles.len(), 6 * n, "2 x 3 tiles");
+    assert!(tiled.bed.is_none() && tiled.base.is_none() && tiled.time.settle.is_none());
+    // a box that is not a multiple of the source's is refused
+    let odd = scene(&text.replace("lx: 0.1,", "lx: 0.12,"));
+    let e = granlift::app::tile::tiled_scene(&odd, &dir).unwrap_err();
+    assert!(e.contains("integer multiple"), "{e}");
+
+    let mut sim = granlift::sim::Sim::new(tiled).unwrap();
+    let mut contacts = 0;
+    for _ in 0..200 {
+        sim.step(true);
+        contacts = sim.forces.contacts();
+    }
+    assert!(
+        contacts as usize > 6 * n / 2,
+        "a dense bed: {contacts} contacts"
+    );
+    let (lx, lz) = (0.05, 0.05);
+    let mut worst: f64 = 0.0;
+    for a in 0..n as u32 {
+        let (x0, v0, _) = body(&sim, a);
+        // tile (i = 1, k = 2) is block 1 * 3 + 2 = 5
+        let (x5, v5, _) = body(&sim, 5 * n as u32 + a);
+        let mut d = x5 - x0 - glam::DVec3::new(lx, 0.0, 2.0 * lz);
+        d.x -= (d.x / (2.0 * lx)).round() * 2.0 * lx;
+        d.z -= (d.z / (3.0 * lz)).round() * 3.0 * lz;
+        worst = worst.max(d.length()).max((v5 - v0).length() * 1e-3);
+    }
+    assert!(worst < 1e-9, "copies drifted apart by {worst:e} m");
+    let _ = std::fs::remove_dir_all(&dir);
+}
