@@ -100,6 +100,9 @@ enum Command {
         /// Output folder.
         #[arg(long, default_value = "docs")]
         out: PathBuf,
+        /// Averaging time of each profile and lift measurement [s of simulated time].
+        #[arg(long, default_value_t = 2.0)]
+        average: f64,
         #[arg(long)]
         quiet: bool,
     },
@@ -232,13 +235,14 @@ fn main() -> ExitCode {
             what,
             scene,
             out,
+            average,
             quiet,
         } => {
             if what != "speed-error" {
                 eprintln!("error: unknown report `{what}`; available: speed-error");
                 return ExitCode::from(2);
             }
-            match granlift::app::speed_error::report(&scene, &out, quiet) {
+            match granlift::app::speed_error::report(&scene, &out, average, quiet) {
                 Ok(_) => {
                     println!("{}", out.join("speed-vs-error.md").display());
                     ExitCode::SUCCESS

@@ -1,14 +1,16 @@
 //! `granlift report speed-error`: what a faster setting costs in accuracy.
 //!
 //! Every setting (time step, integrator, skin) is run from the same developed state of the
-//! small chute (`scenes/sweeps/quick_base.ron`, developed for 1 s) and compared with the finest
+//! small chute (`scenes/sweeps/quick_base.ron`, developed for its duration, 1 s) and compared with the finest
 //! setting (dt = 1e-5 s, velocity Verlet, skin 0.4 d_p):
 //! - restitution: a bed–bed head-on collision at 1 m/s started at 16 phases within a step;
 //!   mean and largest |e − e_exact| (e_exact = 0.880034);
-//! - profiles: bulk φ, mean u_x and the CG pressure at mid-height, averaged over 0.3 s;
+//! - profiles: bulk φ, mean u_x and the CG pressure at mid-height, averaged over `average`
+//!   seconds (default 2 s) sampled every 5 ms;
 //! - lift: F_lift/(m_I g_y) of d_I = 2 d_p and 8 d_p intruders inserted into the same state,
-//!   averaged over 0.3 s after 0.1 s (with its block-averaging standard error);
-//! - wall time and particle-steps/s of the profile run.
+//!   averaged over `average` seconds after 0.2 s (0.1 × `average` if shorter; with its block-averaging standard error);
+//! - wall time and particle-steps/s of the profile run, and its speed in simulated time:
+//!   particle-steps/s × dt / 1e-5 s, what decides the cost of a run of given duration.
 //!
 //! Two runs of the finest dt that differ only in the skin follow different trajectories
 //! (summation order) and show the statistical noise floor of these short averages.
@@ -44,6 +46,9 @@ pub struct Row {
     pub lift8: (f64, f64),
     pub wall_s: f64,
     pub psps: f64,
+    /// particle-steps/s × dt / 1e-5 s: simulated particle-time per wall time, in the units
+    /// of the finest step.
+    pub speed: f64,
     pub failed: Option<String>,
 }
 
@@ -131,13 +136,15 @@ fn profile_run(
     base: &Scene,
     ck: &Checkpoint,
     s: Setting,
+    average: f64,
 ) -> Result<(f64, f64, f64, f64, f64), String> {
     let scene = scene_with(base, s);
     let mut sim = Sim::warm_start(scene, ck).map_err(|e| e.0)?;
-    let steps = (0.3 / s.dt).round() as u64;
+    let steps = (average / s.dt).round() as u64;
     let every = ((0.005 / s.dt).round() as u64).max(1);
     let mut slab = SlabAccumulator::for_state(0.0025, &sim.state, 0.0);
     let (mut p_sum, mut p_n) = (0.0, 0usize);
+    let (mut ux_sum, mut ux_n) = (0.0, 0usize);
     let t0 = Instant::now();
     for k in 1..=steps {
         let diag = k % every == 0;
@@ -152,6 +159,8 @@ fn profile_run(
                 ));
             }
             slab.sample(&sim.state, &sim.model, sim.time(), sim.model.gravity.y);
+            ux_sum += sim.state.v.iter().map(|v| v.x).sum::<f64>() / sim.state.n() as f64;
+            ux_n += 1;
             let f = frame_of(&sim);
             for c in plane_grid(4, sim.model.lx, sim.model.lz, 0.045) {
                 p_sum += f.at(c, 0.005).pressure();
@@ -162,7 +171,7 @@ fn profile_run(
     let wall = t0.elapsed().as_secs_f64();
     let rows = slab.rows(sim.model.lx * sim.model.lz);
     let (_, phi) = surface_and_bulk(&rows, 0.0, 0.005).unwrap_or((0.0, f64::NAN));
-    let ux = sim.state.v.iter().map(|v| v.x).sum::<f64>() / sim.state.n() as f64;
+    let ux = ux_sum / ux_n.max(1) as f64;
     Ok((
         phi,
         ux,
@@ -177,6 +186,7 @@ fn lift_run(
     ck: &Checkpoint,
     s: Setting,
     d_over_dp: f64,
+    average: f64,
 ) -> Result<(f64, f64), String> {
     let mut scene = scene_with(base, s);
     scene.intruder = Some(Intruder {
@@ -188,8 +198,9 @@ fn lift_run(
         z: None,
     });
     let mut sim = Sim::warm_start(scene, ck).map_err(|e| e.0)?;
-    let skip = (0.1 / s.dt).round() as u64;
-    let steps = (0.4 / s.dt).round() as u64;
+    // re-equilibration after the insertion: 0.2 s, less for very short averages (tests)
+    let skip = ((0.1 * average).clamp(0.005, 0.2) / s.dt).round() as u64;
+    let steps = skip + (average / s.dt).round() as u64;
     let every = ((1e-4 / s.dt).round() as u64).max(1);
     let mut fs = vec![];
     for k in 1..=steps {
@@ -205,13 +216,21 @@ fn lift_run(
 }
 
 /// Run the report; writes `<out>/speed-vs-error.md` and `<out>/speed-vs-error.svg`.
-pub fn report(base_path: &Path, out: &Path, quiet: bool) -> Result<Vec<Row>, String> {
+pub fn report(base_path: &Path, out: &Path, average: f64, quiet: bool) -> Result<Vec<Row>, String> {
+    if !(average > 0.0 && average.is_finite()) {
+        return Err(format!(
+            "--average must be a positive number of seconds, found {average}"
+        ));
+    }
     let (base, _, _) = crate::scene::load(base_path).map_err(|e| e.message)?;
     if !quiet {
-        eprintln!("speed-error: developing {} for 1 s", base.name);
+        eprintln!(
+            "speed-error: developing {} for {} s (its duration)",
+            base.name, base.time.duration
+        );
     }
     let mut dev = Sim::new(base.clone()).map_err(|e| e.0)?;
-    for _ in 0..(1.0 / dev.model.dt).round() as u64 {
+    for _ in 0..(base.time.duration / dev.model.dt).round() as u64 {
         dev.step(false);
     }
     let ck = checkpoint_of(&mut dev);
@@ -258,10 +277,11 @@ pub fn report(base_path: &Path, out: &Path, quiet: bool) -> Result<Vec<Row>, Str
             let (em, ex) = restitution_errors(s)?;
             r.e_mean_err = em;
             r.e_max_err = ex;
-            let (phi, ux, p, wall, psps) = profile_run(&base, &ck, s)?;
+            let (phi, ux, p, wall, psps) = profile_run(&base, &ck, s, average)?;
             (r.phi, r.ux, r.p_mid, r.wall_s, r.psps) = (phi, ux, p, wall, psps);
-            r.lift2 = lift_run(&base, &ck, s, 2.0)?;
-            r.lift8 = lift_run(&base, &ck, s, 8.0)?;
+            r.speed = psps * s.dt / 1e-5;
+            r.lift2 = lift_run(&base, &ck, s, 2.0, average)?;
+            r.lift8 = lift_run(&base, &ck, s, 8.0, average)?;
             Ok(())
         })();
         if let Err(e) = res {
@@ -269,38 +289,46 @@ pub fn report(base_path: &Path, out: &Path, quiet: bool) -> Result<Vec<Row>, Str
         }
         rows.push(r);
     }
-    write(out, &rows)?;
+    let about = format!(
+        "`{}` ({} particles, developed {} s)",
+        base_path.display(),
+        dev.state.n(),
+        base.time.duration
+    );
+    write(out, &rows, average, &about)?;
     Ok(rows)
 }
 
-fn write(out: &Path, rows: &[Row]) -> Result<(), String> {
+fn write(out: &Path, rows: &[Row], average: f64, about: &str) -> Result<(), String> {
     std::fs::create_dir_all(out).map_err(|e| e.to_string())?;
     let f = &rows[0];
     let rel = |a: f64, b: f64| if b != 0.0 { (a - b) / b } else { f64::NAN };
     let mut md = String::from("# Speed against error\n\n");
     md += &format!(
         "Generated by `granlift report speed-error` (granlift {}) on this machine, 1 thread. Every setting starts from the same developed state of \
-         `scenes/sweeps/quick_base.ron` (2,000 particles, developed 1 s); profiles are averaged over 0.3 s, lift forces over 0.3 s after 0.1 s. \
+         {about}; profiles are averaged over {average} s, lift forces over {average} s after min(0.2 s, 0.1 × that). \
          Errors are relative to the first row (dt = 1e-5 s, velocity Verlet, skin 2 mm). The two skin rows only change the summation order, \
-         so their differences from the first row are the statistical noise of these short averages: smaller differences elsewhere are not \
-         resolved.\n\n",
+         so their differences from the first row are the statistical noise of these averages: smaller differences elsewhere are not \
+         resolved. *speed* is particle-steps/s × dt / 1e-5 s (simulated particle-time per wall time in units of the finest step): what \
+         a run of given duration costs.\n\n",
         env!("CARGO_PKG_VERSION")
     );
-    md += "| setting | particle-steps/s | wall (s) | mean \\|Δe\\| | max \\|Δe\\| | φ | Δφ/φ | u_x (m/s) | Δu_x/u_x | P mid (Pa) | ΔP/P | lift d=2 | lift d=8 |\n";
-    md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    md += "| setting | particle-steps/s | speed | wall (s) | mean \\|Δe\\| | max \\|Δe\\| | φ | Δφ/φ | u_x (m/s) | Δu_x/u_x | P mid (Pa) | ΔP/P | lift d=2 | lift d=8 |\n";
+    md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for r in rows {
         if let Some(e) = &r.failed {
             md += &format!(
-                "| {} | — | — | — | — | — | — | — | — | — | — | — | {} |\n",
+                "| {} | — | — | — | — | — | — | — | — | — | — | — | — | {} |\n",
                 r.label,
                 e.replace('|', "/")
             );
             continue;
         }
         md += &format!(
-            "| {} | {:.3e} | {:.1} | {:.1e} | {:.1e} | {:.4} | {:+.2e} | {:.4} | {:+.2e} | {:.1} | {:+.2e} | {:.2} ± {:.2} | {:.3} ± {:.3} |\n",
+            "| {} | {:.3e} | {:.3e} | {:.1} | {:.1e} | {:.1e} | {:.4} | {:+.2e} | {:.4} | {:+.2e} | {:.1} | {:+.2e} | {:.2} ± {:.2} | {:.3} ± {:.3} |\n",
             r.label,
             r.psps,
+            r.speed,
             r.wall_s,
             r.e_mean_err,
             r.e_max_err,
@@ -328,13 +356,13 @@ fn write(out: &Path, rows: &[Row]) -> Result<(), String> {
                     && r.label
                         .contains(if sync { "synchronized" } else { "Verlet" })
             })
-            .map(|r| (r.psps / 1e6, f(r), 0.0))
+            .map(|r| (r.speed / 1e6, f(r).max(1e-6).log10(), 0.0))
             .collect()
     };
     let fig = Figure {
         title: "Speed against error (relative to dt = 1e-5 s)".into(),
-        x_label: "million particle-steps/s (1 thread)".into(),
-        y_label: "relative error".into(),
+        x_label: "speed: million particle-steps/s × dt / 1e-5 s (1 thread)".into(),
+        y_label: "log10 error (relative; |Δe| absolute)".into(),
         series: vec![
             Series::Points {
                 label: "|Δu_x|/u_x, velocity Verlet".into(),

@@ -384,9 +384,19 @@ pub fn write_table(out: &Path, sw: &Sweep, results: &[LiftResult]) -> std::io::R
             .partial_cmp(&(b.theta_deg, b.y0_m, b.rho_i_over_rho_p, b.d_over_dp, b.seed))
             .unwrap_or(std::cmp::Ordering::Equal)
     });
-    for r in rs {
+    for r in &rs {
         s += &csv_row(r);
         s += "\n";
+    }
+    let pts: Vec<(f64, f64)> = rs
+        .iter()
+        .filter_map(|r| r.f_bn_over_weight.map(|b| (b, r.spring_over_weight)))
+        .collect();
+    if let Some((a, se)) = crate::lift::models::fit_a(&pts) {
+        s += &format!(
+            "# Eq. (29) fit over the {} cases: F_s = F_bn / a, a = {a:.4} +- {se:.4} (paper: 0.55 +- 0.035)\n",
+            pts.len()
+        );
     }
     write_atomic(&out.join("sweep.csv"), s.as_bytes())
 }

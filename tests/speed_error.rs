@@ -1,0 +1,65 @@
+//! `granlift report speed-error` end to end on a tiny chute with very short averages: the
+//! report has every setting, and its restitution column (deterministic, a binary collision)
+//! behaves as the integrator's order says: at the finest dt the error is below the
+//! `collisions` test's tolerance of the reference value, and it grows with dt.
+
+use std::path::Path;
+use std::process::Command;
+
+#[test]
+fn speed_error_report_has_every_setting_and_restitution_error_grows_with_dt() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let dir = std::env::temp_dir().join(format!("granlift-test-{}-se", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let base = std::fs::read_to_string(root.join("scenes/tests/tiny_base.ron"))
+        .unwrap()
+        .replace(
+            "duration: 1.0, settle: Settle(duration: 0.05)",
+            "duration: 0.06, settle: Settle(duration: 0.05)",
+        );
+    assert!(base.contains("duration: 0.06"));
+    let scene = dir.join("base.ron");
+    std::fs::write(&scene, base).unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_granlift"))
+        .current_dir(root)
+        .args([
+            "report",
+            "speed-error",
+            "--quiet",
+            "--average",
+            "0.01",
+            "--scene",
+        ])
+        .arg(&scene)
+        .arg("--out")
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(dir.join("speed-vs-error.svg").exists());
+    let md = std::fs::read_to_string(dir.join("speed-vs-error.md")).unwrap();
+    let rows: Vec<Vec<String>> = md
+        .lines()
+        .filter(|l| l.starts_with("| dt "))
+        .map(|l| l.split('|').map(|c| c.trim().to_string()).collect())
+        .collect();
+    assert_eq!(rows.len(), 10, "{md}");
+    // columns: "", setting, psps, speed, wall, mean |Δe|, max |Δe|, ...
+    let e = |label: &str| -> f64 {
+        let r = rows
+            .iter()
+            .find(|r| r[1] == label)
+            .unwrap_or_else(|| panic!("{label}"));
+        r[5].parse()
+            .unwrap_or_else(|_| panic!("{}: {}", label, r[5]))
+    };
+    let fine = e("dt 1e-5 s, velocity Verlet, skin 2 mm");
+    let coarse = e("dt 5e-5 s, velocity Verlet, skin 2 mm");
+    assert!(fine < 2e-3, "restitution error at dt = 1e-5 s: {fine}");
+    assert!(
+        coarse > 2.0 * fine,
+        "error at 5e-5 s {coarse} vs 1e-5 s {fine}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
