@@ -350,7 +350,9 @@ fn write(out: &Path, rows: &[Row], average: f64, about: &str) -> Result<(), Stri
     use crate::app::plot::{Figure, Series, draw};
     use plotters::style::RGBColor;
     let pts = |sync: bool, f: &dyn Fn(&Row) -> f64| -> Vec<(f64, f64, f64)> {
+        // the first row is the reference (zero error by definition)
         rows.iter()
+            .skip(1)
             .filter(|r| {
                 r.failed.is_none()
                     && r.label

@@ -341,7 +341,11 @@ pub struct Neighbour {
     #[serde(default)]
     pub rebuild: Rebuild,
     /// Particles per force block. Results depend on it (summation order) but not on the
-    /// thread count.
+    /// thread count. Blocks are the parallel tasks of the contact pass; pairs across two
+    /// blocks go through a buffer gathered per particle, so larger blocks mean fewer such
+    /// pairs (faster per core) but fewer tasks. The default 8192 was measured on chute25
+    /// (16,000 particles, 2 cores: 10-25 % faster than 2048 on 1 thread, 10-15 % on 2);
+    /// with more than 2 threads on a small scene, choose about n / (2 × threads).
     #[serde(default = "default_block")]
     pub block: usize,
 }
@@ -357,7 +361,7 @@ impl Default for Neighbour {
 }
 
 fn default_block() -> usize {
-    2048
+    8192
 }
 
 /// Rebuild criteria; all are exact (no contact can be missed).
