@@ -43,6 +43,9 @@ pub struct SsList {
     pub nbr: Vec<u32>,
     /// ξ per entry (empty for laws without history).
     pub hist: Vec<DVec3>,
+    /// Row (slot i) of each entry, so the force scan runs over entries without a loop per
+    /// row (short rows made the inner loop's exit mispredict once per particle).
+    pub owner: Vec<u32>,
     /// First cross slot of each row, `n_small + 1`.
     pub cross_start: Vec<u32>,
     /// Per particle j: the cross slots whose force acts on j, `n_small + 1` starts.
@@ -210,6 +213,12 @@ impl SsList {
         self.cross_f.resize(n_cross as usize, DVec3::ZERO);
         self.cross_t.clear();
         self.cross_t.resize(n_cross as usize, DVec3::ZERO);
+        self.owner.clear();
+        self.owner.reserve(self.nbr.len());
+        for i in 0..self.start.len().saturating_sub(1) {
+            let len = (self.start[i + 1] - self.start[i]) as usize;
+            self.owner.extend(std::iter::repeat_n(i as u32, len));
+        }
         self.hist.clear();
         if history {
             self.hist.resize(self.nbr.len(), DVec3::ZERO);

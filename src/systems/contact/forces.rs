@@ -384,37 +384,39 @@ fn small_block_impl<L: Law>(c: &Ctx, ss: &SsRefs, i0: usize, i1: usize, o: &mut 
                     0
                 }
     );
-    for i in i0..i1 {
-        let xi = c.x[i];
-        let ri = c.radius[i];
-        let (pa, pb) = (ss.start[i] as usize, ss.start[i + 1] as usize);
-        for p in pa..pb {
-            // SAFETY: p < start[i1] ≤ nbr.len() (asserted above); j and the image code were
-            // checked when the list was built; hist covers this block's entries.
-            let touching = unsafe {
-                let e = *ss.nbr.get_unchecked(p);
-                let j = (e & J_MASK) as usize;
-                debug_assert!(j < c.x.len());
-                let r = xi - *c.x.get_unchecked(j) - *c.shifts.get_unchecked((e >> 28) as usize);
-                let rs = ri + *c.radius.get_unchecked(j);
-                let touching = r.length_squared() < rs * rs;
-                if history {
-                    let h = o.hist.get_unchecked_mut(p - o.p0);
-                    let keep = (touching as u64).wrapping_neg();
-                    *h = DVec3::new(
-                        f64::from_bits(h.x.to_bits() & keep),
-                        f64::from_bits(h.y.to_bits() & keep),
-                        f64::from_bits(h.z.to_bits() & keep),
-                    );
-                }
-                *b.p.get_unchecked_mut(b.n) = p as u32;
-                *b.i.get_unchecked_mut(b.n) = i as u32;
-                touching
-            };
-            b.n += touching as usize;
-            if b.n == LANES {
-                flush::<L>(&mut b, c, ss, c0, o);
+    let (pa, pb) = (ss.start[i0] as usize, ss.start[i1] as usize);
+    assert!(ss.owner.len() >= pb);
+    for p in pa..pb {
+        // SAFETY: p < start[i1] ≤ nbr.len() = owner.len() (asserted above); i = owner[p] is
+        // in [i0, i1) and j and the image code were checked when the list was built; hist
+        // covers this block's entries.
+        let touching = unsafe {
+            let i = *ss.owner.get_unchecked(p) as usize;
+            debug_assert!(i >= i0 && i < i1);
+            let xi = *c.x.get_unchecked(i);
+            let ri = *c.radius.get_unchecked(i);
+            let e = *ss.nbr.get_unchecked(p);
+            let j = (e & J_MASK) as usize;
+            debug_assert!(j < c.x.len());
+            let r = xi - *c.x.get_unchecked(j) - *c.shifts.get_unchecked((e >> 28) as usize);
+            let rs = ri + *c.radius.get_unchecked(j);
+            let touching = r.length_squared() < rs * rs;
+            if history {
+                let h = o.hist.get_unchecked_mut(p - o.p0);
+                let keep = (touching as u64).wrapping_neg();
+                *h = DVec3::new(
+                    f64::from_bits(h.x.to_bits() & keep),
+                    f64::from_bits(h.y.to_bits() & keep),
+                    f64::from_bits(h.z.to_bits() & keep),
+                );
             }
+            *b.p.get_unchecked_mut(b.n) = p as u32;
+            *b.i.get_unchecked_mut(b.n) = i as u32;
+            touching
+        };
+        b.n += touching as usize;
+        if b.n == LANES {
+            flush::<L>(&mut b, c, ss, c0, o);
         }
     }
     if b.n > 0 {
@@ -478,6 +480,7 @@ fn small_block<L: Law>(c: &Ctx, ss: &SsRefs, i0: usize, i1: usize, o: &mut Block
 /// Read-only parts of the small–small list.
 struct SsRefs<'a> {
     start: &'a [u32],
+    owner: &'a [u32],
     nin: &'a [u32],
     nbr: &'a [u32],
     cross_start: &'a [u32],
@@ -529,6 +532,7 @@ pub fn compute<L: Law>(
     let ss = &mut lists.ss;
     let refs = SsRefs {
         start: &ss.start,
+        owner: &ss.owner,
         nin: &ss.nin,
         nbr: &ss.nbr,
         cross_start: &ss.cross_start,
