@@ -258,11 +258,7 @@ fn main() -> ExitCode {
                 Ok(x) => x,
                 Err(c) => return c,
             };
-            let path = if from.is_dir() {
-                from.join("checkpoint.bin")
-            } else {
-                from
-            };
+            let path = granlift::output::checkpoint::path_of(&from);
             match granlift::app::export::lammps_data(&s, &path)
                 .and_then(|t| std::fs::write(&out, t).map_err(|e| e.to_string()))
             {

@@ -1,7 +1,10 @@
 //! `granlift report speed-error` end to end on a tiny chute with very short averages: the
 //! report has every setting, and its restitution column (deterministic, a binary collision)
-//! behaves as the integrator's order says: at the finest dt the error is below the
-//! `collisions` test's tolerance of the reference value, and it grows with dt.
+//! behaves as the step size says: against the exact e = 0.880034
+//! (`tests/reference/contact_reference.json`), the mean error over 16 phases at dt = 1e-5 s
+//! (t_c/dt = 31) is below 2e-3 (the worst single phase of that dt measures 1.6e-3, a contact
+//! detected up to one step late), and at dt = 5e-5 s (t_c/dt = 6) it is more than twice that
+//! (measured 7 ×).
 
 use std::path::Path;
 use std::process::Command;

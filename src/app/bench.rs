@@ -42,20 +42,8 @@ pub struct BenchResult {
 pub fn prepare(scene: &Scene, from: Option<&Path>, warmup_s: f64) -> Result<Sim, String> {
     let mut sim = match from {
         Some(dir) => {
-            let path = if dir.is_dir() {
-                dir.join("checkpoint.bin")
-            } else {
-                dir.to_path_buf()
-            };
-            let model = crate::scene::resolve(scene);
-            let radius = |s: u8| {
-                model
-                    .species
-                    .get(s as usize)
-                    .map(|p| p.radius)
-                    .unwrap_or(0.0)
-            };
-            let ck = checkpoint::read(&path, &radius).map_err(|e| e.to_string())?;
+            let ck = checkpoint::read_for(&checkpoint::path_of(dir), scene)
+                .map_err(|e| e.to_string())?;
             if ck.meta.scene_hash != checkpoint::scene_hash(scene) {
                 eprintln!(
                     "note: the checkpoint was written by a different scene; using its particles anyway"

@@ -12,14 +12,7 @@ use std::fmt::Write;
 /// The data file text for the checkpoint at `ck_path` of `scene`.
 pub fn lammps_data(scene: &Scene, ck_path: &std::path::Path) -> Result<String, String> {
     let model = crate::scene::resolve(scene);
-    let radius = |s: u8| {
-        model
-            .species
-            .get(s as usize)
-            .map(|p| p.radius)
-            .unwrap_or(0.0)
-    };
-    let ck = checkpoint::read(ck_path, &radius).map_err(|e| e.to_string())?;
+    let ck = checkpoint::read_for(ck_path, scene).map_err(|e| e.to_string())?;
     let st = &ck.state;
     let n = st.n() + st.glued.len();
     let top = (0..st.n())

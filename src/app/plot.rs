@@ -301,12 +301,8 @@ pub fn plot_sweep(out: &Path, rs: &[LiftResult]) -> Result<Vec<String>, String> 
         files.push("fig9_dP_dT.svg".into());
     }
     // Fig. 6: F_s against F_bn with the fitted a
-    let pts: Vec<(f64, f64)> = rs
-        .iter()
-        .filter_map(|r| r.f_bn_over_weight.map(|b| (b, r.spring_over_weight)))
-        .collect();
+    let (pts, fit) = crate::lift::experiment::fit_a_over(rs);
     if pts.len() >= 2 {
-        let fit = crate::lift::models::fit_a(&pts);
         let (lo, hi) = span(&pts.iter().map(|p| p.0).collect::<Vec<_>>());
         let mut series = vec![Series::Points {
             label: "DEM cases".into(),

@@ -632,20 +632,7 @@ fn fresh(scene: &Scene, opts: &RunOptions) -> Result<(Sim, Observers, Streams), 
     let sim = match &opts.from {
         None => Sim::new(scene.clone())?,
         Some(from) => {
-            let path = if from.is_dir() {
-                from.join("checkpoint.bin")
-            } else {
-                from.clone()
-            };
-            let model = crate::scene::resolve(scene);
-            let radius = |s: u8| {
-                model
-                    .species
-                    .get(s as usize)
-                    .map(|p| p.radius)
-                    .unwrap_or(0.0)
-            };
-            let ck = checkpoint::read(&path, &radius)?;
+            let ck = checkpoint::read_for(&checkpoint::path_of(from), scene)?;
             Sim::warm_start(scene.clone(), &ck)?
         }
     };
@@ -727,15 +714,7 @@ fn resume(scene: &Scene, opts: &RunOptions) -> Result<(Sim, Observers, Streams),
             path.display()
         )));
     }
-    let model = crate::scene::resolve(scene);
-    let radius = |s: u8| {
-        model
-            .species
-            .get(s as usize)
-            .map(|p| p.radius)
-            .unwrap_or(0.0)
-    };
-    let ck = checkpoint::read(&path, &radius)?;
+    let ck = checkpoint::read_for(&path, scene)?;
     let hash = scene_hash(scene);
     if ck.meta.scene_hash != hash {
         let old = std::fs::read_to_string(opts.out.join("scene.ron")).unwrap_or_default();

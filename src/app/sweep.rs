@@ -388,11 +388,8 @@ pub fn write_table(out: &Path, sw: &Sweep, results: &[LiftResult]) -> std::io::R
         s += &csv_row(r);
         s += "\n";
     }
-    let pts: Vec<(f64, f64)> = rs
-        .iter()
-        .filter_map(|r| r.f_bn_over_weight.map(|b| (b, r.spring_over_weight)))
-        .collect();
-    if let Some((a, se)) = crate::lift::models::fit_a(&pts) {
+    let (pts, fit) = crate::lift::experiment::fit_a_over(rs.iter().copied());
+    if let Some((a, se)) = fit {
         s += &format!(
             "# Eq. (29) fit over the {} cases: F_s = F_bn / a, a = {a:.4} +- {se:.4} (paper: 0.55 +- 0.035)\n",
             pts.len()

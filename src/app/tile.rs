@@ -18,14 +18,8 @@ use std::path::Path;
 
 /// The tiled scene (see the module doc). `from` is a run folder or its `checkpoint.bin`.
 pub fn tiled_scene(target: &Scene, from: &Path) -> Result<Scene, String> {
-    let (dir, ck_path) = if from.is_dir() {
-        (from.to_path_buf(), from.join("checkpoint.bin"))
-    } else {
-        (
-            from.parent().unwrap_or(Path::new(".")).to_path_buf(),
-            from.to_path_buf(),
-        )
-    };
+    let ck_path = checkpoint::path_of(from);
+    let dir = ck_path.parent().unwrap_or(Path::new("."));
     let src_path = dir.join("scene.ron");
     let (src, _, _) = crate::scene::load(&src_path).map_err(|e| {
         format!(
@@ -50,15 +44,7 @@ pub fn tiled_scene(target: &Scene, from: &Path) -> Result<Scene, String> {
     };
     let nx = factor(target.domain.lx, src.domain.lx, "x")?;
     let nz = factor(target.domain.lz, src.domain.lz, "z")?;
-    let model = crate::scene::resolve(&src);
-    let radius = |s: u8| {
-        model
-            .species
-            .get(s as usize)
-            .map(|p| p.radius)
-            .unwrap_or(0.0)
-    };
-    let ck = checkpoint::read(&ck_path, &radius).map_err(|e| e.to_string())?;
+    let ck = checkpoint::read_for(&ck_path, &src).map_err(|e| e.to_string())?;
     let name = |s: u8| -> Result<String, String> {
         let n = src
             .species

@@ -136,14 +136,7 @@ fn probe_mean(dir: &Path, d_i: f64, t0: f64, t1: f64) -> Option<(f64, f64, usize
 /// The intruder's radical Voronoi solid fraction φ_I = V_I/Ṽ_I in a run's final state.
 pub fn intruder_phi_i(dir: &Path, scene: &crate::scene::Scene) -> Option<f64> {
     let model = crate::scene::resolve(scene);
-    let radius = |s: u8| {
-        model
-            .species
-            .get(s as usize)
-            .map(|p| p.radius)
-            .unwrap_or(0.0)
-    };
-    let ck = crate::output::checkpoint::read(&dir.join("checkpoint.bin"), &radius).ok()?;
+    let ck = crate::output::checkpoint::read_for(&dir.join("checkpoint.bin"), scene).ok()?;
     let st = &ck.state;
     let isp = model.intruder_species? as u8;
     let slot = st.species.iter().position(|&s| s == isp)?;
@@ -358,4 +351,20 @@ pub fn report(r: &LiftResult) -> String {
         o(r.archimedes),
         o(r.phi_i)
     )
+}
+
+/// (F_bn, F_s) points over the intruder weight, and the Eq. (29) fit (a, SE).
+pub type FitA = (Vec<(f64, f64)>, Option<(f64, f64)>);
+
+/// The Eq. (29) fit of a over the runs that have F_bn: (F_bn, F_s) pairs normalised by the
+/// intruder weight, and the fit (a, SE) when there are enough of them.
+pub fn fit_a_over<'a>(
+    rs: impl IntoIterator<Item = &'a LiftResult>,
+) -> FitA {
+    let pts: Vec<(f64, f64)> = rs
+        .into_iter()
+        .filter_map(|r| r.f_bn_over_weight.map(|b| (b, r.spring_over_weight)))
+        .collect();
+    let fit = crate::lift::models::fit_a(&pts);
+    (pts, fit)
 }

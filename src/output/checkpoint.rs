@@ -250,3 +250,29 @@ pub fn read(
     })?;
     decode(&bytes, &p, radius_of)
 }
+
+/// The checkpoint file a `--from`-style argument names: `DIR/checkpoint.bin` for a run
+/// folder, the path itself otherwise.
+pub fn path_of(from: &std::path::Path) -> std::path::PathBuf {
+    if from.is_dir() {
+        from.join("checkpoint.bin")
+    } else {
+        from.to_path_buf()
+    }
+}
+
+/// Read a checkpoint of `scene` (radii from its species table).
+pub fn read_for(
+    path: &std::path::Path,
+    scene: &crate::scene::Scene,
+) -> Result<Checkpoint, CheckpointError> {
+    let model = crate::scene::resolve(scene);
+    let radius = |s: u8| {
+        model
+            .species
+            .get(s as usize)
+            .map(|p| p.radius)
+            .unwrap_or(0.0)
+    };
+    read(path, &radius)
+}
