@@ -358,9 +358,7 @@ pub type FitA = (Vec<(f64, f64)>, Option<(f64, f64)>);
 
 /// The Eq. (29) fit of a over the runs that have F_bn: (F_bn, F_s) pairs normalised by the
 /// intruder weight, and the fit (a, SE) when there are enough of them.
-pub fn fit_a_over<'a>(
-    rs: impl IntoIterator<Item = &'a LiftResult>,
-) -> FitA {
+pub fn fit_a_over<'a>(rs: impl IntoIterator<Item = &'a LiftResult>) -> FitA {
     let pts: Vec<(f64, f64)> = rs
         .into_iter()
         .filter_map(|r| r.f_bn_over_weight.map(|b| (b, r.spring_over_weight)))
