@@ -12,6 +12,7 @@
 
 use crate::scene::resolve::Model;
 use crate::state::State;
+use crate::systems::team::{self, SharedMut};
 use glam::DVec3;
 use rayon::prelude::*;
 
@@ -103,6 +104,7 @@ pub fn finish(
         x_ref,
         ..
     } = st;
+    let mut parts = std::mem::take(&mut lists.finish_parts);
     let ss = &lists.ss;
     let gather = !ss.cross_f.is_empty();
     let lists_ref: &crate::systems::broadphase::Lists = lists;
@@ -142,28 +144,41 @@ pub fn finish(
         }
         acc
     };
-    let mut total = Accum::default();
+    // one partial accumulation per chunk, merged in chunk order: the sum does not depend on
+    // which thread did a chunk
+    parts.clear();
+    parts.resize(chunks, Accum::default());
     // heavier than a plain kick (gather, drift, gravity, rebuild test): worth a parallel
-    // region from two chunks on
-    if n >= 2 * FINISH_CHUNK && rayon::current_num_threads() > 1 {
-        let parts: Vec<Accum> = x
-            .par_chunks_mut(FINISH_CHUNK)
-            .zip(v.par_chunks_mut(FINISH_CHUNK))
-            .zip(w.par_chunks_mut(FINISH_CHUNK))
-            .zip(
-                f.par_chunks_mut(FINISH_CHUNK)
-                    .zip(t.par_chunks_mut(FINISH_CHUNK)),
-            )
-            .enumerate()
-            .map(|(c, (((x, v), w), (f, t)))| chunk(c, x, v, w, f, t))
-            .collect();
-        for p in &parts {
-            total.merge(p);
-        }
+    // pass from two chunks on
+    let bounds = |c: usize| (c * FINISH_CHUNK, ((c + 1) * FINISH_CHUNK).min(n));
+    if n >= 2 * FINISH_CHUNK && team::threads() > 1 {
+        let (xp, vp, wp) = (SharedMut::new(x), SharedMut::new(v), SharedMut::new(w));
+        let (fp, tp, pp) = (
+            SharedMut::new(f),
+            SharedMut::new(t),
+            SharedMut::new(&mut parts),
+        );
+        team::run(&|tid, nt| {
+            for c in team::share(tid, nt, chunks) {
+                let (a, b) = bounds(c);
+                // SAFETY: chunks are disjoint particle ranges within n, and chunk c's
+                // partial sum is written by the one thread that does chunk c.
+                unsafe {
+                    pp.slice(c, c + 1)[0] = chunk(
+                        c,
+                        xp.slice(a, b),
+                        vp.slice(a, b),
+                        wp.slice(a, b),
+                        fp.slice(a, b),
+                        tp.slice(a, b),
+                    );
+                }
+            }
+        });
     } else {
-        for c in 0..chunks {
-            let (a, b) = (c * FINISH_CHUNK, ((c + 1) * FINISH_CHUNK).min(n));
-            let p = chunk(
+        for (c, p) in parts.iter_mut().enumerate() {
+            let (a, b) = bounds(c);
+            *p = chunk(
                 c,
                 &mut x[a..b],
                 &mut v[a..b],
@@ -171,9 +186,13 @@ pub fn finish(
                 &mut f[a..b],
                 &mut t[a..b],
             );
-            total.merge(&p);
         }
     }
+    let mut total = Accum::default();
+    for p in &parts {
+        total.merge(p);
+    }
+    lists.finish_parts = parts;
     if matches!(mode, Finish::KickAndStart { .. }) {
         let r = lists.decide(kind, &total, n, t_next);
         lists.set_precomputed(r);

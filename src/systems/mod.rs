@@ -4,6 +4,7 @@ pub mod broadphase;
 pub mod contact;
 pub mod gravity;
 pub mod integrate;
+pub mod team;
 pub mod tether;
 pub mod watchdog;
 

@@ -146,6 +146,8 @@ pub struct Lists {
     perm: Vec<u32>,
     counts: Vec<u32>,
     scratch: PermuteScratch,
+    /// Per-chunk partial sums of the end-of-step pass (workspace).
+    pub finish_parts: Vec<Accum>,
 }
 
 impl Lists {

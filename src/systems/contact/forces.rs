@@ -19,8 +19,8 @@ use crate::scene::resolve::Model;
 use crate::state::State;
 use crate::systems::broadphase::Lists;
 use crate::systems::broadphase::pair_list::J_MASK;
+use crate::systems::team::{self, SharedMut};
 use glam::DVec3;
-use rayon::prelude::*;
 
 /// What a recorded contact's partner is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -102,19 +102,6 @@ impl ForceWork {
     /// All contact records of the last diagnostic evaluation, in a fixed order.
     pub fn records(&self) -> impl Iterator<Item = &ContactRecord> {
         self.diags.iter().flat_map(|d| d.records.iter())
-    }
-}
-
-#[derive(Clone, Copy)]
-struct Ptr<T>(*mut T);
-unsafe impl<T> Send for Ptr<T> {}
-unsafe impl<T> Sync for Ptr<T> {}
-impl<T> Ptr<T> {
-    /// # Safety
-    /// `[a, b)` must be in bounds and not aliased by any other live slice.
-    #[inline]
-    unsafe fn slice<'a>(self, a: usize, b: usize) -> &'a mut [T] {
-        unsafe { std::slice::from_raw_parts_mut(self.0.add(a), b - a) }
     }
 }
 
@@ -537,11 +524,11 @@ pub fn compute<L: Law>(
         nbr: &ss.nbr,
         cross_start: &ss.cross_start,
     };
-    let fp = Ptr(f.as_mut_ptr());
-    let tp = Ptr(t.as_mut_ptr());
-    let hp = Ptr(ss.hist.as_mut_ptr());
-    let xfp = Ptr(ss.cross_f.as_mut_ptr());
-    let xtp = Ptr(ss.cross_t.as_mut_ptr());
+    let fp = SharedMut::new(f);
+    let tp = SharedMut::new(t);
+    let hp = SharedMut::new(&mut ss.hist);
+    let xfp = SharedMut::new(&mut ss.cross_f);
+    let xtp = SharedMut::new(&mut ss.cross_t);
     let history = <L::T as Tangential>::HISTORY;
     let run_block = |b: usize, d: &mut Diag| {
         let i0 = b * block;
@@ -569,11 +556,16 @@ pub fn compute<L: Law>(
         small_block::<L>(&c, &refs, i0, i1, &mut o);
     };
     let (block_diags, _) = work.diags.split_at_mut(nblocks);
-    if rayon::current_num_threads() > 1 && nblocks > 1 {
-        block_diags
-            .par_iter_mut()
-            .enumerate()
-            .for_each(|(b, d)| run_block(b, d));
+    if nblocks > 1 {
+        let dp = SharedMut::new(block_diags);
+        team::run(&|tid, n| {
+            let r = team::share(tid, n, nblocks);
+            // SAFETY: the shares of the threads are disjoint block ranges within `nblocks`.
+            let ds = unsafe { dp.slice(r.start, r.end) };
+            for (b, d) in r.zip(ds.iter_mut()) {
+                run_block(b, d);
+            }
+        });
     } else {
         for (b, d) in block_diags.iter_mut().enumerate() {
             run_block(b, d);
