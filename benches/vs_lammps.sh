@@ -2,7 +2,11 @@
 # Throughput of granlift and LAMMPS on the same developed chute25 state, on this machine, in
 # one go: 1 thread / 1 MPI rank, then 2 threads / 2 MPI ranks.
 #
-#   benches/vs_lammps.sh [RUN_DIR_OR_CHECKPOINT] [STEPS]
+#   benches/vs_lammps.sh [RUN_DIR_OR_CHECKPOINT] [STEPS] [REPEATS]
+#
+# Each throughput is measured REPEATS times (default 3), granlift and LAMMPS alternating, and
+# the medians are compared: on a shared VM the speed of either code drifts by ±15 % within
+# minutes, and alternating runs see the same drift.
 #
 # The state defaults to runs/chute25 (a finished or interrupted `granlift run
 # scenes/chute25.ron`); without one, a developed state is made first (--warmup-from-scratch:
@@ -12,6 +16,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 STATE=${1:-runs/chute25}
 STEPS=${2:-3000}
+REPEATS=${3:-3}
 WORK=benches/lammps/work
 mkdir -p "$WORK"
 cargo build --release --quiet
@@ -42,10 +47,19 @@ t, p, s, a = m[-1]
 print(int(sys.argv[2]) * int(s) / float(t))
 PY
 }
-printf "%-28s %16s %16s %8s\n" "" "granlift" "LAMMPS" "ratio"
+printf "%-28s %16s %16s %8s   %s\n" "" "granlift" "LAMMPS" "ratio" "(medians of $REPEATS; all runs)"
 for k in 1 2; do
-    g=$(gl $k)
-    l=$(lm $k)
-    python3 -c "import sys; g,l=float('$g'),float('$l'); print(f'{\"$k thread(s) / MPI rank(s)\":<28} {g:16.4e} {l:16.4e} {g/l:8.2f}')"
+    gs=""; ls=""
+    for _ in $(seq "$REPEATS"); do
+        gs="$gs $(gl $k)"
+        ls="$ls $(lm $k)"
+    done
+    python3 - "$k" "$gs" "$ls" <<'PY'
+import statistics, sys
+k, g, l = sys.argv[1], [float(v) for v in sys.argv[2].split()], [float(v) for v in sys.argv[3].split()]
+gm, lm = statistics.median(g), statistics.median(l)
+runs = " ".join(f"{a:.3e}/{b:.3e}" for a, b in zip(g, l))
+print(f"{k + ' thread(s) / MPI rank(s)':<28} {gm:16.4e} {lm:16.4e} {gm / lm:8.2f}   {runs}")
+PY
 done
 echo "(particle-steps/s counting the 16,000 mobile particles for both codes)"
