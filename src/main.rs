@@ -324,12 +324,9 @@ fn main() -> ExitCode {
                     }
                 }
             }
-            let pool = match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
+            let pool = match thread_pool(threads) {
                 Ok(p) => p,
-                Err(e) => {
-                    eprintln!("error: cannot start {threads} threads: {e}");
-                    return ExitCode::from(1);
-                }
+                Err(code) => return code,
             };
             let res = pool.install(|| {
                 let mut sim = granlift::app::bench::prepare(&s, from.as_deref(), warmup)?;
@@ -392,12 +389,9 @@ fn main() -> ExitCode {
                 stop_after_steps,
                 from,
             };
-            let pool = match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
+            let pool = match thread_pool(threads) {
                 Ok(p) => p,
-                Err(e) => {
-                    eprintln!("error: cannot start {threads} threads: {e}");
-                    return ExitCode::from(1);
-                }
+                Err(code) => return code,
             };
             match pool.install(|| run::run(s, &scene, &opts)) {
                 Ok(summary) => {
@@ -426,4 +420,25 @@ fn main() -> ExitCode {
             }
         }
     }
+}
+
+/// The pool (and so the step's thread team) for `threads` threads. The team's workers
+/// busy-wait between the passes of a step, so more threads than cores slows a run down
+/// (measured on 2 cores: 1.39e7 particle-steps/s with 2 threads, 1.0e7 with 3, 8.2e6 with 8):
+/// say so, but do what was asked.
+fn thread_pool(threads: usize) -> Result<rayon::ThreadPool, ExitCode> {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    if threads > cores {
+        eprintln!(
+            "warning: {threads} threads on {cores} cores: the step's threads wait for each other \
+             busily, so a run with more threads than cores is slower; --threads {cores} is faster"
+        );
+    }
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| {
+            eprintln!("error: cannot start {threads} threads: {e}");
+            ExitCode::from(1)
+        })
 }

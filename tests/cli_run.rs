@@ -128,3 +128,35 @@ fn same_seed_gives_identical_thermo_for_any_thread_count() {
         let _ = std::fs::remove_dir_all(d);
     }
 }
+
+/// More threads than cores: the run does what was asked, warns that it will be slower, and
+/// its results are those of one thread.
+#[test]
+fn more_threads_than_cores_warns_and_gives_the_same_results() {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let (a, b) = (tmp("over-a"), tmp("over-b"));
+    let args = ["--duration", "0.02"];
+    run(
+        "scenes/quick.ron",
+        &a,
+        &[&args[..], &["--threads", "1"]].concat(),
+    );
+    let many = (cores + 1).to_string();
+    let o = run(
+        "scenes/quick.ron",
+        &b,
+        &[&args[..], &["--threads", many.as_str()]].concat(),
+    );
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains(&format!("warning: {many} threads on {cores} cores")),
+        "warning missing: {err}"
+    );
+    assert_eq!(
+        std::fs::read(a.join("thermo.csv")).unwrap(),
+        std::fs::read(b.join("thermo.csv")).unwrap()
+    );
+    for d in [a, b] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}
