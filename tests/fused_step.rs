@@ -47,6 +47,12 @@ fn compare(integrator: &str) {
     );
     assert_eq!(a.state.step, start);
     assert_eq!(b.lists.rebuilds, a.lists.rebuilds);
+    assert_same(&a, &b);
+}
+
+/// A bed with contacts (more than 1000 particles feel a torque), and every particle's x, v,
+/// ω, F, τ and the tether state agree to the bit.
+fn assert_same(a: &granlift::sim::Sim, b: &granlift::sim::Sim) {
     let touching = a
         .state
         .t
@@ -54,11 +60,6 @@ fn compare(integrator: &str) {
         .filter(|t| t.length_squared() > 0.0)
         .count();
     assert!(touching > 1000, "only {touching} particles in contact");
-    assert_same(&a, &b);
-}
-
-/// Every particle's x, v, ω, F, τ and the tether state agree to the bit.
-fn assert_same(a: &granlift::sim::Sim, b: &granlift::sim::Sim) {
     assert_eq!(a.state.n(), b.state.n());
     for k in 0..a.state.n() {
         assert_eq!(a.state.id[k], b.state.id[k]);
@@ -92,9 +93,10 @@ fn fused_steps_are_bit_identical_synchronized() {
 
 /// The parallel finish pass (from 2 × 4096 particles on) and the parallel contact pass
 /// against one thread, on a bed with contacts everywhere: the fixed chunking keeps every sum
-/// in the same order, so 1 and 2 threads agree to the bit.
+/// in the same order, so 1, 2 and 3 threads agree to the bit (3 threads share the 2 force
+/// blocks unevenly: one thread has none).
 #[test]
-fn fused_steps_are_bit_identical_for_1_and_2_threads() {
+fn fused_steps_are_bit_identical_for_1_2_and_3_threads() {
     let text = std::fs::read_to_string("scenes/scaling/chute_16k.ron").unwrap();
     let run = |threads: usize| {
         let pool = rayon::ThreadPoolBuilder::new()
@@ -112,16 +114,12 @@ fn fused_steps_are_bit_identical_for_1_and_2_threads() {
             s
         })
     };
-    let (a, b) = (run(1), run(2));
+    let a = run(1);
     assert!(a.state.n() >= 2 * 4096);
     assert!(a.lists.rebuilds >= 2, "only {} rebuilds", a.lists.rebuilds);
-    assert_eq!(b.lists.rebuilds, a.lists.rebuilds);
-    let touching = a
-        .state
-        .t
-        .iter()
-        .filter(|t| t.length_squared() > 0.0)
-        .count();
-    assert!(touching > 1000, "only {touching} particles in contact");
-    assert_same(&a, &b);
+    for threads in [2, 3] {
+        let b = run(threads);
+        assert_eq!(b.lists.rebuilds, a.lists.rebuilds);
+        assert_same(&a, &b);
+    }
 }

@@ -391,10 +391,9 @@ fn frames_open_in_independent_readers() {
 fn a_checkpoint_without_advect_profile_starts_cleanly() {
     let a = tmp("noadvect");
     run_to_end(&a, &["--duration", "0.01"]);
-    let ck = granlift::output::checkpoint::read(&a.join("checkpoint.bin"), &|s| {
-        [0.0025, 0.005, 0.005][s as usize]
-    })
-    .unwrap();
+    let (resume, _, _) = granlift::scene::load(Path::new("scenes/tests/resume.ron"))
+        .unwrap_or_else(|e| panic!("{}", e.message));
+    let ck = granlift::output::checkpoint::read_for(&a.join("checkpoint.bin"), &resume).unwrap();
     let mut meta = ck.meta.clone();
     meta.advect = None;
     let old = a.join("old.bin");
@@ -413,5 +412,10 @@ fn a_checkpoint_without_advect_profile_starts_cleanly() {
         "--json",
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // and it stepped: 50 timed steps of every particle
+    let r: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(r["steps"], 50);
+    assert_eq!(r["particles"].as_u64(), Some(ck.state.n() as u64));
+    assert!(r["particle_steps_per_s"].as_f64().unwrap() > 0.0);
     let _ = std::fs::remove_dir_all(a);
 }
