@@ -11,6 +11,13 @@ use glam::DVec3;
 /// Partner key of wall `k`.
 pub const WALL_KEY: u32 = u32::MAX;
 
+/// Append a mobile–mobile history under both ids (ξ negated for the partner).
+#[inline]
+pub fn push_pair(raw: &mut Vec<(u32, u32, DVec3)>, a: u32, b: u32, xi: DVec3) {
+    raw.push((a, b, xi));
+    raw.push((b, a, -xi));
+}
+
 /// Histories by owner id.
 #[derive(Debug, Default, Clone)]
 pub struct HistoryStash {
@@ -35,8 +42,12 @@ impl HistoryStash {
     /// Stash a mobile–mobile history under both ids.
     #[inline]
     pub fn push_pair(&mut self, a: u32, b: u32, xi: DVec3) {
-        self.raw.push((a, b, xi));
-        self.raw.push((b, a, -xi));
+        push_pair(&mut self.raw, a, b, xi);
+    }
+
+    /// Append entries collected elsewhere (with [`push_pair`]), in their order.
+    pub fn extend(&mut self, entries: &[(u32, u32, DVec3)]) {
+        self.raw.extend_from_slice(entries);
     }
 
     /// Index the stash by owner id (ids below `n_ids`). Entries keep their push order

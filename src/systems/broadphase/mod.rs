@@ -14,6 +14,7 @@ pub mod pair_list;
 use crate::scene::resolve::Model;
 use crate::scene::schema::Rebuild;
 use crate::state::{PermuteScratch, State, wrap_point};
+use crate::systems::team::{self, SharedMut};
 use cell_grid::CellGrid;
 use glam::DVec3;
 use history_stash::{HistoryStash, WALL_KEY};
@@ -105,6 +106,24 @@ impl Accum {
     }
 }
 
+/// Threads for a pass over `rows` list rows: the team from [`pair_list::PARALLEL_ROWS`] on.
+fn rows_threads(rows: usize) -> usize {
+    if rows >= pair_list::PARALLEL_ROWS {
+        team::threads()
+    } else {
+        1
+    }
+}
+
+/// Run `f(tid, nt)` for every `tid` of `nt` threads: on the team, or inline when `nt` is 1.
+fn run_rows(nt: usize, f: &(dyn Fn(usize, usize) + Sync)) {
+    if nt > 1 {
+        team::run(f);
+    } else {
+        f(0, 1);
+    }
+}
+
 /// All neighbour lists and their bookkeeping.
 #[derive(Debug, Default)]
 pub struct Lists {
@@ -146,6 +165,8 @@ pub struct Lists {
     perm: Vec<u32>,
     counts: Vec<u32>,
     scratch: PermuteScratch,
+    /// Per-thread buffers of the history stash (workspace).
+    stash_parts: Vec<Vec<(u32, u32, DVec3)>>,
     /// Per-chunk partial sums of the end-of-step pass (workspace).
     pub finish_parts: Vec<Accum>,
 }
@@ -168,21 +189,37 @@ impl Lists {
         (self.ss.n_pairs() + self.extra.len() + self.walls.len()) as f64 / n.max(1) as f64
     }
 
-    /// Stash every non-zero history by particle id.
+    /// Stash every non-zero history by particle id (the small–small rows in parallel, into
+    /// one buffer per thread, concatenated in row order).
     fn stash_histories(&mut self, st: &State) {
         self.stash.clear();
         if !self.history || !self.built {
             return;
         }
         let ss = &self.ss;
-        for i in 0..st.n_small.min(ss.start.len().saturating_sub(1)) {
-            for p in ss.start[i] as usize..ss.start[i + 1] as usize {
-                let h = ss.hist[p];
-                if h != DVec3::ZERO {
-                    let j = (ss.nbr[p] & J_MASK) as usize;
-                    self.stash.push_pair(st.id[i], st.id[j], h);
+        let rows = st.n_small.min(ss.start.len().saturating_sub(1));
+        let nt = rows_threads(rows);
+        if self.stash_parts.len() < nt {
+            self.stash_parts.resize_with(nt, Vec::new);
+        }
+        let pp = SharedMut::new(&mut self.stash_parts[..nt]);
+        let collect = |tid: usize, m: usize| {
+            // SAFETY: part `tid` belongs to thread `tid` alone.
+            let part = unsafe { &mut pp.slice(tid, tid + 1)[0] };
+            part.clear();
+            for i in team::share(tid, m, rows) {
+                for p in ss.start[i] as usize..ss.start[i + 1] as usize {
+                    let h = ss.hist[p];
+                    if h != DVec3::ZERO {
+                        let j = (ss.nbr[p] & J_MASK) as usize;
+                        history_stash::push_pair(part, st.id[i], st.id[j], h);
+                    }
                 }
             }
+        };
+        run_rows(nt, &collect);
+        for part in &self.stash_parts[..nt] {
+            self.stash.extend(part);
         }
         for (e, &h) in self.extra.iter().zip(&self.extra_hist) {
             if h != DVec3::ZERO {
@@ -217,13 +254,23 @@ impl Lists {
             return;
         }
         let ss = &mut self.ss;
-        for i in 0..st.n_small {
-            let idi = st.id[i];
-            for p in ss.start[i] as usize..ss.start[i + 1] as usize {
-                let j = (ss.nbr[p] & J_MASK) as usize;
-                ss.hist[p] = self.stash.get(idi, st.id[j]);
+        let (start, nbr, stash) = (&ss.start, &ss.nbr, &self.stash);
+        let hp = SharedMut::new(&mut ss.hist);
+        let rows = st.n_small;
+        let look = |tid: usize, m: usize| {
+            let r = team::share(tid, m, rows);
+            let (a, b) = (start[r.start] as usize, start[r.end] as usize);
+            // SAFETY: the entries of the rows of thread `tid`, [a, b), are its alone.
+            let hist = unsafe { hp.slice(a, b) };
+            for i in r {
+                let idi = st.id[i];
+                for p in start[i] as usize..start[i + 1] as usize {
+                    let j = (nbr[p] & J_MASK) as usize;
+                    hist[p - a] = stash.get(idi, st.id[j]);
+                }
             }
-        }
+        };
+        run_rows(rows_threads(rows), &look);
         for (e, h) in self.extra.iter().zip(self.extra_hist.iter_mut()) {
             let partner = if e.glued {
                 st.glued.id[e.b as usize]
