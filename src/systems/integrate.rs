@@ -12,6 +12,7 @@
 
 use crate::scene::resolve::Model;
 use crate::state::State;
+use crate::systems::broadphase::pair_list::CrossShare;
 use crate::systems::team::{self, SharedMut};
 use glam::DVec3;
 use rayon::prelude::*;
@@ -72,6 +73,22 @@ pub enum Finish {
     KickAndStart { g_next: DVec3 },
 }
 
+/// Add the recorded cross-pair shares on particles `[a, a + f.len())` (the partner gets −f
+/// and its torque), block by block in list order: every particle's shares in the same order
+/// for any split of the particles.
+fn add_shares(shares: &[Vec<CrossShare>], a: usize, f: &mut [DVec3], t: &mut [DVec3]) {
+    let b = a + f.len();
+    for blk in shares {
+        for s in blk {
+            let j = s.j as usize;
+            if j >= a && j < b {
+                f[j - a] -= s.f;
+                t[j - a] += s.t;
+            }
+        }
+    }
+}
+
 /// Particles per chunk of the parallel finish (fixed, so the MeanFlow sum does not depend on
 /// the thread count).
 const FINISH_CHUNK: usize = 4096;
@@ -89,7 +106,6 @@ pub fn finish(
     let h = 0.5 * model.dt;
     let dt = model.dt;
     let n = st.n();
-    let ns = st.n_small;
     let kind = model.rebuild;
     let t_next = lists.elapsed(st.step + 1);
     let mass = &model.sp_mass;
@@ -106,7 +122,6 @@ pub fn finish(
     } = st;
     let mut parts = std::mem::take(&mut lists.finish_parts);
     let ss = &lists.ss;
-    let gather = !ss.cross_f.is_empty();
     let lists_ref: &crate::systems::broadphase::Lists = lists;
     let chunk = |c: usize,
                  x: &mut [DVec3],
@@ -119,14 +134,6 @@ pub fn finish(
         let mut acc = Accum::default();
         for k in 0..x.len() {
             let a = a0 + k;
-            if gather && a < ns {
-                for &s in
-                    &ss.gather_slot[ss.gather_start[a] as usize..ss.gather_start[a + 1] as usize]
-                {
-                    f[k] -= ss.cross_f[s as usize];
-                    t[k] += ss.cross_t[s as usize];
-                }
-            }
             if mode == Finish::Gather {
                 continue;
             }
@@ -159,7 +166,14 @@ pub fn finish(
             SharedMut::new(&mut parts),
         );
         team::run(&|tid, nt| {
-            for c in team::share(tid, nt, chunks) {
+            let r = team::share(tid, nt, chunks);
+            let (a, b) = (bounds(r.start).0, bounds(r.end.max(1) - 1).1);
+            if r.start < r.end {
+                // SAFETY: the chunks of thread tid, particles [a, b), are its alone; the
+                // slices end before the chunk slices below are made.
+                unsafe { add_shares(&ss.shares, a, fp.slice(a, b), tp.slice(a, b)) };
+            }
+            for c in r {
                 let (a, b) = bounds(c);
                 // SAFETY: chunks are disjoint particle ranges within n, and chunk c's
                 // partial sum is written by the one thread that does chunk c.
@@ -176,6 +190,7 @@ pub fn finish(
             }
         });
     } else {
+        add_shares(&ss.shares, 0, &mut f[..], &mut t[..]);
         for (c, p) in parts.iter_mut().enumerate() {
             let (a, b) = bounds(c);
             *p = chunk(

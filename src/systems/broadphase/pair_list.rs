@@ -3,9 +3,10 @@
 //! Row i (storage order) holds the partners j found in i's own cell (after i) and in the 13
 //! forward neighbour cells, with the periodic image code of j, for all pairs closer than
 //! R_i + R_j + skin. Within a row the partners in i's force block come first (`nin[i]` of
-//! them), then the partners in other blocks ("cross" pairs). A cross pair's force on j goes
-//! through a buffer slot and is gathered per particle in slot order afterwards, so that the
-//! summation order of every force is fixed by the list alone, not by the thread count.
+//! them), then the partners in other blocks ("cross" pairs). A touching cross pair's force on
+//! j is recorded by its block ([`CrossShare`], in list order) and added to j by the thread
+//! that owns j at the end of the step, records in block order: each particle's sum runs in
+//! list order whatever the thread count.
 
 use super::cell_grid::CellGrid;
 use crate::systems::team::{self, SharedMut};
@@ -47,17 +48,21 @@ pub struct SsList {
     /// Row (slot i) of each entry, so the force scan runs over entries without a loop per
     /// row (short rows made the inner loop's exit mispredict once per particle).
     pub owner: Vec<u32>,
-    /// First cross slot of each row, `n_small + 1`.
+    /// Cross entries before each row, `n_small + 1` (the last is the total).
     pub cross_start: Vec<u32>,
-    /// Per particle j: the cross slots whose force acts on j, `n_small + 1` starts.
-    pub gather_start: Vec<u32>,
-    pub gather_slot: Vec<u32>,
-    /// Cross-pair force on the row particle (the partner receives −f) [N].
-    pub cross_f: Vec<DVec3>,
-    /// Cross-pair torque on the partner [N m].
-    pub cross_t: Vec<DVec3>,
+    /// Per force block: the touching cross pairs of the last evaluation, in list order
+    /// (capacity: the block's cross entries, so the step never allocates).
+    pub shares: Vec<Vec<CrossShare>>,
     /// Per-thread row buffers of the parallel build (workspace).
     parts: Vec<RowPart>,
+}
+
+/// The force of a touching cross pair on its partner `j` (−f) and the torque on `j` [N, N m].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CrossShare {
+    pub j: u32,
+    pub f: DVec3,
+    pub t: DVec3,
 }
 
 /// The rows one thread found: entries with starts relative to the part.
@@ -211,7 +216,7 @@ impl SsList {
         self.nbr.len()
     }
     pub fn n_cross(&self) -> usize {
-        self.cross_f.len()
+        self.cross_start.last().copied().unwrap_or(0) as usize
     }
 
     /// Build from the sorted small particles `x` (wrapped, storage order = cell order).
@@ -321,34 +326,15 @@ impl SsList {
         super::run_rows(nt, &place);
         self.start[n] = total as u32;
         self.cross_start[n] = n_cross;
-        // gather index: cross slots by target particle, in slot order
-        self.gather_start.clear();
-        self.gather_start.resize(n + 1, 0);
-        for i in 0..n {
-            let p0 = (self.start[i] + self.nin[i]) as usize;
-            for p in p0..self.start[i + 1] as usize {
-                let j = (self.nbr[p] & J_MASK) as usize;
-                self.gather_start[j + 1] += 1;
-            }
+        // one share buffer per block, large enough for all its cross entries
+        let nblocks = n.div_ceil(block);
+        self.shares.resize_with(nblocks, Vec::new);
+        self.shares.truncate(nblocks);
+        for (b, sh) in self.shares.iter_mut().enumerate() {
+            let (i0, i1) = (b * block, ((b + 1) * block).min(n));
+            sh.clear();
+            sh.reserve((self.cross_start[i1] - self.cross_start[i0]) as usize);
         }
-        for j in 0..n {
-            self.gather_start[j + 1] += self.gather_start[j];
-        }
-        self.gather_slot.clear();
-        self.gather_slot.resize(n_cross as usize, 0);
-        let mut fill = self.gather_start.clone();
-        for i in 0..n {
-            let p0 = (self.start[i] + self.nin[i]) as usize;
-            for (k, p) in (p0..self.start[i + 1] as usize).enumerate() {
-                let j = (self.nbr[p] & J_MASK) as usize;
-                self.gather_slot[fill[j] as usize] = self.cross_start[i] + k as u32;
-                fill[j] += 1;
-            }
-        }
-        self.cross_f.clear();
-        self.cross_f.resize(n_cross as usize, DVec3::ZERO);
-        self.cross_t.clear();
-        self.cross_t.resize(n_cross as usize, DVec3::ZERO);
         self.hist.clear();
         if history {
             self.hist.resize(self.nbr.len(), DVec3::ZERO);
@@ -397,8 +383,8 @@ mod tests {
     }
 
     /// Every pair closer than R_i + R_j + skin (nearest periodic image) is listed exactly once
-    /// with its image code, in-block partners first; the cross slots are gathered by their
-    /// partner; and 2 or 3 threads build the same list as one.
+    /// with its image code, in-block partners first; every block has room for shares of all its
+    /// cross entries; and 2 or 3 threads build the same list as one.
     #[test]
     fn the_list_holds_every_close_pair_once_for_any_thread_count() {
         let (g, x, r) = bed();
@@ -433,36 +419,17 @@ mod tests {
         }
         assert_eq!(close, listed.len());
         assert!(l.n_cross() > 0 && l.n_cross() < l.n_pairs());
-        for j in 0..n {
-            for &s in &l.gather_slot[l.gather_start[j] as usize..l.gather_start[j + 1] as usize] {
-                let i = (0..n)
-                    .find(|&i| l.cross_start[i] <= s && s < l.cross_start[i + 1])
-                    .unwrap();
-                let p = l.start[i] + l.nin[i] + (s - l.cross_start[i]);
-                assert_eq!((l.nbr[p as usize] & J_MASK) as usize, j);
-            }
+        for (b, sh) in l.shares.iter().enumerate() {
+            let (i0, i1) = (b * 2048, ((b + 1) * 2048).min(n));
+            assert!(
+                sh.is_empty() && sh.capacity() >= (l.cross_start[i1] - l.cross_start[i0]) as usize
+            );
         }
         for threads in [2, 3] {
             let m = build(threads, &g, &x, &r);
             assert_eq!(
-                (
-                    &m.start,
-                    &m.nin,
-                    &m.nbr,
-                    &m.owner,
-                    &m.cross_start,
-                    &m.gather_start,
-                    &m.gather_slot
-                ),
-                (
-                    &l.start,
-                    &l.nin,
-                    &l.nbr,
-                    &l.owner,
-                    &l.cross_start,
-                    &l.gather_start,
-                    &l.gather_slot
-                ),
+                (&m.start, &m.nin, &m.nbr, &m.owner, &m.cross_start),
+                (&l.start, &l.nin, &l.nbr, &l.owner, &l.cross_start),
                 "{threads} threads"
             );
             assert_eq!(m.hist.len(), m.nbr.len());

@@ -3,11 +3,11 @@
 //!
 //! Order of summation (fixed by the lists, independent of the thread count):
 //! 1. small–small pairs, block by block (blocks of `Neighbour::block` slots, in parallel):
-//!    a block owns the forces of its slots; a pair whose partner lies in another block writes
-//!    the partner's share into a buffer slot;
+//!    a block owns the forces of its slots; a touching pair whose partner lies in another
+//!    block records the partner's share ([`CrossShare`]) in the block's buffer, in list order;
 //! 2. pairs with glued spheres and large particles, then walls (serial, list order);
-//! 3. (after the tether) the buffered shares, gathered per particle in slot order by
-//!    [`crate::systems::integrate::finish`].
+//! 3. (after the tether) the recorded shares, block by block in list order, each added by
+//!    the thread that owns its particle in [`crate::systems::integrate::finish`].
 //!
 //! With `diag` the pass also counts contacts, finds the largest overlap and records every
 //! contact's force and branch vector for the coarse-graining probes.
@@ -18,7 +18,7 @@ use super::traits::{Law, Tangential};
 use crate::scene::resolve::Model;
 use crate::state::State;
 use crate::systems::broadphase::Lists;
-use crate::systems::broadphase::pair_list::J_MASK;
+use crate::systems::broadphase::pair_list::{CrossShare, J_MASK};
 use crate::systems::team::{self, SharedMut};
 use glam::DVec3;
 
@@ -129,8 +129,8 @@ struct Batch {
     i: [u32; LANES],
     j: [u32; LANES],
     p: [u32; LANES],
-    /// Cross slot (offset within the block), or `u32::MAX` for an in-block partner.
-    slot: [u32; LANES],
+    /// Whether the partner lies in another block.
+    cross: [bool; LANES],
     rx: [f64; LANES],
     ry: [f64; LANES],
     rz: [f64; LANES],
@@ -163,7 +163,7 @@ impl Batch {
             i: [0; LANES],
             j: [0; LANES],
             p: [0; LANES],
-            slot: [u32::MAX; LANES],
+            cross: [false; LANES],
             rx: [1.0; LANES],
             ry: z,
             rz: z,
@@ -229,8 +229,7 @@ struct BlockOut<'a> {
     f: &'a mut [DVec3],
     t: &'a mut [DVec3],
     hist: &'a mut [DVec3],
-    xf: &'a mut [DVec3],
-    xt: &'a mut [DVec3],
+    shares: &'a mut Vec<CrossShare>,
     diag: &'a mut Diag,
 }
 
@@ -240,7 +239,7 @@ struct BlockOut<'a> {
 /// The scan only records the list entry `p` and row `i` of each contact; the pair's geometry
 /// is recomputed here, for contacts only.
 #[inline(always)]
-fn flush<L: Law>(b: &mut Batch, c: &Ctx, ss: &SsRefs, c0: usize, o: &mut BlockOut) {
+fn flush<L: Law>(b: &mut Batch, c: &Ctx, ss: &SsRefs, o: &mut BlockOut) {
     let history = <L::T as Tangential>::HISTORY;
     for l in 0..b.n {
         let (i, p) = (b.i[l] as usize, b.p[l] as usize);
@@ -256,11 +255,7 @@ fn flush<L: Law>(b: &mut Batch, c: &Ctx, ss: &SsRefs, c0: usize, o: &mut BlockOu
             let (ri, rj) = (*c.radius.get_unchecked(i), *c.radius.get_unchecked(j));
             let pm = *ss.start.get_unchecked(i) as usize + *ss.nin.get_unchecked(i) as usize;
             b.j[l] = j as u32;
-            b.slot[l] = if p >= pm {
-                (*ss.cross_start.get_unchecked(i) as usize - c0 + (p - pm)) as u32
-            } else {
-                u32::MAX
-            };
+            b.cross[l] = p >= pm;
             b.rx[l] = r.x;
             b.ry[l] = r.y;
             b.rz[l] = r.z;
@@ -300,8 +295,7 @@ fn flush<L: Law>(b: &mut Batch, c: &Ctx, ss: &SsRefs, c0: usize, o: &mut BlockOu
         let (i, j) = (b.i[l] as usize, b.j[l] as usize);
         let fo = DVec3::new(b.fx[l], b.fy[l], b.fz[l]);
         let co = DVec3::new(b.cx[l], b.cy[l], b.cz[l]);
-        // SAFETY: i is in this block; j too when the slot is MAX (an in-block pair), else the
-        // slot indexes this block's cross range; p is this block's entry.
+        // SAFETY: i is in this block, j too for an in-block pair; p is this block's entry.
         unsafe {
             if i != cur {
                 *o.f.get_unchecked_mut(cur - o.i0) += fi;
@@ -313,15 +307,18 @@ fn flush<L: Law>(b: &mut Batch, c: &Ctx, ss: &SsRefs, c0: usize, o: &mut BlockOu
             let (ri, rj) = (*c.radius.get_unchecked(i), *c.radius.get_unchecked(j));
             fi += fo;
             ti -= co * ri;
-            let slot = b.slot[l];
-            if slot == u32::MAX {
+            if !b.cross[l] {
                 debug_assert!(j >= o.i0 && j - o.i0 < o.f.len());
                 *o.f.get_unchecked_mut(j - o.i0) -= fo;
                 *o.t.get_unchecked_mut(j - o.i0) -= co * rj;
             } else {
-                debug_assert!((slot as usize) < o.xf.len());
-                *o.xf.get_unchecked_mut(slot as usize) = fo;
-                *o.xt.get_unchecked_mut(slot as usize) = -(co * rj);
+                // within the capacity reserved at the build (one per cross entry)
+                debug_assert!(o.shares.len() < o.shares.capacity());
+                o.shares.push(CrossShare {
+                    j: j as u32,
+                    f: fo,
+                    t: -(co * rj),
+                });
             }
             if history {
                 *o.hist.get_unchecked_mut(b.p[l] as usize - o.p0) =
@@ -356,11 +353,8 @@ fn flush<L: Law>(b: &mut Batch, c: &Ctx, ss: &SsRefs, c0: usize, o: &mut BlockOu
 #[inline(always)]
 fn small_block_impl<L: Law>(c: &Ctx, ss: &SsRefs, i0: usize, i1: usize, o: &mut BlockOut) {
     let history = <L::T as Tangential>::HISTORY;
-    let c0 = ss.cross_start[i0] as usize;
     let mut b = Batch::new();
-    // cross shares of open pairs are zero; contacts overwrite theirs
-    o.xf.fill(DVec3::ZERO);
-    o.xt.fill(DVec3::ZERO);
+    o.shares.clear();
     assert!(
         ss.start[i1] as usize <= ss.nbr.len()
             && i1 <= c.x.len()
@@ -403,11 +397,11 @@ fn small_block_impl<L: Law>(c: &Ctx, ss: &SsRefs, i0: usize, i1: usize, o: &mut 
         };
         b.n += touching as usize;
         if b.n == LANES {
-            flush::<L>(&mut b, c, ss, c0, o);
+            flush::<L>(&mut b, c, ss, o);
         }
     }
     if b.n > 0 {
-        flush::<L>(&mut b, c, ss, c0, o);
+        flush::<L>(&mut b, c, ss, o);
     }
 }
 
@@ -470,7 +464,6 @@ struct SsRefs<'a> {
     owner: &'a [u32],
     nin: &'a [u32],
     nbr: &'a [u32],
-    cross_start: &'a [u32],
 }
 
 /// Evaluate all contacts and add their forces to `st.f`, `st.t` (which hold gravity).
@@ -522,21 +515,19 @@ pub fn compute<L: Law>(
         owner: &ss.owner,
         nin: &ss.nin,
         nbr: &ss.nbr,
-        cross_start: &ss.cross_start,
     };
     let fp = SharedMut::new(f);
     let tp = SharedMut::new(t);
     let hp = SharedMut::new(&mut ss.hist);
-    let xfp = SharedMut::new(&mut ss.cross_f);
-    let xtp = SharedMut::new(&mut ss.cross_t);
+    debug_assert_eq!(ss.shares.len(), nblocks);
+    let shp = SharedMut::new(&mut ss.shares);
     let history = <L::T as Tangential>::HISTORY;
     let run_block = |b: usize, d: &mut Diag| {
         let i0 = b * block;
         let i1 = ((b + 1) * block).min(ns_small);
         let (p0, p1) = (refs.start[i0] as usize, refs.start[i1] as usize);
-        let (c0, c1) = (refs.cross_start[i0] as usize, refs.cross_start[i1] as usize);
-        // SAFETY: blocks own disjoint slot ranges [i0, i1), pair ranges [p0, p1) and cross
-        // ranges [c0, c1) (rows are contiguous and ordered by slot).
+        // SAFETY: blocks own disjoint slot ranges [i0, i1), pair ranges [p0, p1) (rows are
+        // contiguous and ordered by slot) and their share buffer b.
         let mut o = unsafe {
             BlockOut {
                 i0,
@@ -548,8 +539,7 @@ pub fn compute<L: Law>(
                 } else {
                     hp.slice(0, 0)
                 },
-                xf: xfp.slice(c0, c1),
-                xt: xtp.slice(c0, c1),
+                shares: &mut shp.slice(b, b + 1)[0],
                 diag: d,
             }
         };
@@ -571,7 +561,7 @@ pub fn compute<L: Law>(
             run_block(b, d);
         }
     }
-    // the cross shares are gathered per particle by `integrate::finish`, in slot order
+    // the cross shares are added to their particles by `integrate::finish`
     // serial pass: glued spheres, large particles, walls
     let d = &mut work.diags[nblocks];
     let mut dummy = DVec3::ZERO;
