@@ -12,7 +12,7 @@
 
 use crate::scene::resolve::Model;
 use crate::state::State;
-use crate::systems::broadphase::pair_list::CrossShare;
+use crate::systems::broadphase::pair_list::SsList;
 use crate::systems::team::{self, SharedMut};
 use glam::DVec3;
 use rayon::prelude::*;
@@ -76,9 +76,13 @@ pub enum Finish {
 /// Add the recorded cross-pair shares on particles `[a, a + f.len())` (the partner gets −f
 /// and its torque), block by block in list order: every particle's shares in the same order
 /// for any split of the particles.
-fn add_shares(shares: &[Vec<CrossShare>], a: usize, f: &mut [DVec3], t: &mut [DVec3]) {
+fn add_shares(ss: &SsList, a: usize, f: &mut [DVec3], t: &mut [DVec3]) {
     let b = a + f.len();
-    for blk in shares {
+    for (blk, &(lo, hi)) in ss.shares.iter().zip(&ss.share_span) {
+        // a block whose partners all lie elsewhere is not read (it may be another core's)
+        if hi as usize <= a || lo as usize >= b {
+            continue;
+        }
         for s in blk {
             let j = s.j as usize;
             if j >= a && j < b {
@@ -171,7 +175,7 @@ pub fn finish(
             if r.start < r.end {
                 // SAFETY: the chunks of thread tid, particles [a, b), are its alone; the
                 // slices end before the chunk slices below are made.
-                unsafe { add_shares(&ss.shares, a, fp.slice(a, b), tp.slice(a, b)) };
+                unsafe { add_shares(ss, a, fp.slice(a, b), tp.slice(a, b)) };
             }
             for c in r {
                 let (a, b) = bounds(c);
@@ -190,7 +194,7 @@ pub fn finish(
             }
         });
     } else {
-        add_shares(&ss.shares, 0, &mut f[..], &mut t[..]);
+        add_shares(ss, 0, &mut f[..], &mut t[..]);
         for (c, p) in parts.iter_mut().enumerate() {
             let (a, b) = bounds(c);
             *p = chunk(

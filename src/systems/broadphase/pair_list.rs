@@ -53,6 +53,9 @@ pub struct SsList {
     /// Per force block: the touching cross pairs of the last evaluation, in list order
     /// (capacity: the block's cross entries, so the step never allocates).
     pub shares: Vec<Vec<CrossShare>>,
+    /// Per force block: the smallest and one past the largest partner slot of its cross
+    /// entries (its shares act only there; empty when it has none).
+    pub share_span: Vec<(u32, u32)>,
     /// Per-thread row buffers of the parallel build (workspace).
     parts: Vec<RowPart>,
 }
@@ -330,10 +333,21 @@ impl SsList {
         let nblocks = n.div_ceil(block);
         self.shares.resize_with(nblocks, Vec::new);
         self.shares.truncate(nblocks);
+        self.share_span.clear();
         for (b, sh) in self.shares.iter_mut().enumerate() {
             let (i0, i1) = (b * block, ((b + 1) * block).min(n));
             sh.clear();
             sh.reserve((self.cross_start[i1] - self.cross_start[i0]) as usize);
+            let (mut lo, mut hi) = (u32::MAX, 0);
+            for i in i0..i1 {
+                for &e in
+                    &self.nbr[(self.start[i] + self.nin[i]) as usize..self.start[i + 1] as usize]
+                {
+                    lo = lo.min(e & J_MASK);
+                    hi = hi.max((e & J_MASK) + 1);
+                }
+            }
+            self.share_span.push((lo, hi));
         }
         self.hist.clear();
         if history {
