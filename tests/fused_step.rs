@@ -91,9 +91,9 @@ fn fused_steps_are_bit_identical_synchronized() {
     compare("Synchronized");
 }
 
-/// The parallel finish pass (from 2 × 4096 particles on) and the parallel contact pass
-/// against one thread, on a bed with contacts everywhere: the fixed chunking keeps every sum
-/// in the same order, so 1, 2 and 3 threads agree to the bit (3 threads share the 2 force
+/// The parallel list build, contact pass and end-of-step pass against one thread, on a bed
+/// with contacts everywhere: blocks and pieces are fixed by the list, so every sum runs in
+/// the same order and 1, 2 and 3 threads agree to the bit (3 threads share the 2 force
 /// blocks unevenly: one thread has none).
 #[test]
 fn fused_steps_are_bit_identical_for_1_2_and_3_threads() {

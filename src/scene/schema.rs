@@ -340,12 +340,14 @@ pub struct Neighbour {
     /// When the list is rebuilt.
     #[serde(default)]
     pub rebuild: Rebuild,
-    /// Particles per force block. Results depend on it (summation order) but not on the
-    /// thread count. Blocks are the parallel tasks of the contact pass; pairs across two
-    /// blocks go through a buffer gathered per particle, so larger blocks mean fewer such
-    /// pairs (faster per core) but fewer tasks. The default 8192 was measured on chute25
-    /// (16,000 particles, 2 cores: 10-25 % faster than 2048 on 1 thread, 10-15 % on 2);
-    /// with more than 2 threads on a small scene, choose about n / (2 × threads).
+    /// Particles per force block, on average: a bed of n particles has ⌈n / block⌉ blocks,
+    /// whose boundaries are placed at every list build at equal estimated work (list entries
+    /// + 8 × contacts per particle), so a dense bottom block holds fewer particles than a
+    /// dilute top one. Results depend on the blocks (summation order) but not on the thread
+    /// count. Blocks are the parallel tasks of the contact and end-of-step passes; a touching
+    /// pair across two blocks goes through a buffer, so larger blocks mean fewer such pairs
+    /// but fewer tasks. The default 8192 gives chute25 (16,000 particles) two blocks, one
+    /// per core; with more threads on a small scene, choose about n / threads.
     #[serde(default = "default_block")]
     pub block: usize,
 }

@@ -93,9 +93,39 @@ fn add_shares(ss: &SsList, a: usize, f: &mut [DVec3], t: &mut [DVec3]) {
     }
 }
 
-/// Particles per chunk of the parallel finish (fixed, so the MeanFlow sum does not depend on
-/// the thread count).
+/// Most particles per piece of the end-of-step pass. Pieces follow the force blocks (a
+/// block's slots in runs of this length, then the large particles), so a thread finishes
+/// the particles whose contacts it just computed, and the MeanFlow sum, merged piece by
+/// piece, does not depend on the thread count.
 const FINISH_CHUNK: usize = 4096;
+
+/// The pieces of the end-of-step pass over `n` particles (`ns` small ones in force blocks
+/// `bounds`): `pieces` their slot ranges in order, `first[b]` the first piece of block b,
+/// `first[nb]` that of the large particles, `first[nb + 1]` the count.
+fn plan(bounds: &[u32], ns: usize, n: usize, pieces: &mut Vec<(u32, u32)>, first: &mut Vec<u32>) {
+    pieces.clear();
+    first.clear();
+    let cut = |a: usize, b: usize, pieces: &mut Vec<(u32, u32)>| {
+        let mut s = a;
+        while s < b {
+            let e = (s + FINISH_CHUNK).min(b);
+            pieces.push((s as u32, e as u32));
+            s = e;
+        }
+    };
+    if bounds.len() >= 2 {
+        for w in bounds.windows(2) {
+            first.push(pieces.len() as u32);
+            cut(w[0] as usize, w[1] as usize, pieces);
+        }
+    } else {
+        first.push(0);
+        cut(0, ns, pieces);
+    }
+    first.push(pieces.len() as u32);
+    cut(ns, n, pieces);
+    first.push(pieces.len() as u32);
+}
 
 /// The end of a step: cross-block force shares, half kick, and optionally the next step's
 /// start (see [`Finish`]).
@@ -110,10 +140,10 @@ pub fn finish(
     let h = 0.5 * model.dt;
     let dt = model.dt;
     let n = st.n();
+    let ns = st.n_small;
     let kind = model.rebuild;
     let t_next = lists.elapsed(st.step + 1);
     let mass = &model.sp_mass;
-    let chunks = n.div_ceil(FINISH_CHUNK).max(1);
     let State {
         x,
         v,
@@ -125,22 +155,26 @@ pub fn finish(
         ..
     } = st;
     let mut parts = std::mem::take(&mut lists.finish_parts);
+    let (mut pieces, mut first) = (
+        std::mem::take(&mut lists.finish_pieces),
+        std::mem::take(&mut lists.finish_first),
+    );
+    plan(&lists.ss.block_start, ns, n, &mut pieces, &mut first);
     let ss = &lists.ss;
     let lists_ref: &crate::systems::broadphase::Lists = lists;
-    let chunk = |c: usize,
+    let piece = |a0: usize,
                  x: &mut [DVec3],
                  v: &mut [DVec3],
                  w: &mut [DVec3],
                  f: &mut [DVec3],
                  t: &mut [DVec3]|
      -> Accum {
-        let a0 = c * FINISH_CHUNK;
         let mut acc = Accum::default();
+        if mode == Finish::Gather {
+            return acc;
+        }
         for k in 0..x.len() {
             let a = a0 + k;
-            if mode == Finish::Gather {
-                continue;
-            }
             let sp = species[a] as usize;
             v[k] += f[k] * (im[sp] * h);
             w[k] += t[k] * (ii[sp] * h);
@@ -155,14 +189,13 @@ pub fn finish(
         }
         acc
     };
-    // one partial accumulation per chunk, merged in chunk order: the sum does not depend on
-    // which thread did a chunk
+    // one partial accumulation per piece, merged in piece order
     parts.clear();
-    parts.resize(chunks, Accum::default());
-    // heavier than a plain kick (gather, drift, gravity, rebuild test): worth a parallel
-    // pass from two chunks on
-    let bounds = |c: usize| (c * FINISH_CHUNK, ((c + 1) * FINISH_CHUNK).min(n));
-    if n >= 2 * FINISH_CHUNK && team::threads() > 1 {
+    parts.resize(pieces.len(), Accum::default());
+    let nb = first.len() - 2;
+    if nb > 1 && team::threads() > 1 {
+        // nb > 1: the lists are built, with nb + 1 block boundaries
+        let small = |b: usize| ss.block_start[b] as usize;
         let (xp, vp, wp) = (SharedMut::new(x), SharedMut::new(v), SharedMut::new(w));
         let (fp, tp, pp) = (
             SharedMut::new(f),
@@ -170,20 +203,23 @@ pub fn finish(
             SharedMut::new(&mut parts),
         );
         team::run(&|tid, nt| {
-            let r = team::share(tid, nt, chunks);
-            let (a, b) = (bounds(r.start).0, bounds(r.end.max(1) - 1).1);
-            if r.start < r.end {
-                // SAFETY: the chunks of thread tid, particles [a, b), are its alone; the
-                // slices end before the chunk slices below are made.
-                unsafe { add_shares(ss, a, fp.slice(a, b), tp.slice(a, b)) };
+            // the blocks whose contacts this thread computed, and the large particles last
+            let r = team::share(tid, nt, nb);
+            let (a, b) = (small(r.start), small(r.end));
+            // SAFETY: the particles [a, b) of the thread's blocks are its alone; the
+            // slices end before the piece slices below are made.
+            unsafe { add_shares(ss, a, fp.slice(a, b), tp.slice(a, b)) };
+            let mut mine = first[r.start] as usize..first[r.end] as usize;
+            if tid + 1 == nt {
+                mine.end = first[nb + 1] as usize;
             }
-            for c in r {
-                let (a, b) = bounds(c);
-                // SAFETY: chunks are disjoint particle ranges within n, and chunk c's
-                // partial sum is written by the one thread that does chunk c.
+            for k in mine {
+                let (a, b) = (pieces[k].0 as usize, pieces[k].1 as usize);
+                // SAFETY: pieces are disjoint particle ranges within n, and piece k's
+                // partial sum is written by the one thread that does piece k.
                 unsafe {
-                    pp.slice(c, c + 1)[0] = chunk(
-                        c,
+                    pp.slice(k, k + 1)[0] = piece(
+                        a,
                         xp.slice(a, b),
                         vp.slice(a, b),
                         wp.slice(a, b),
@@ -194,11 +230,11 @@ pub fn finish(
             }
         });
     } else {
-        add_shares(ss, 0, &mut f[..], &mut t[..]);
-        for (c, p) in parts.iter_mut().enumerate() {
-            let (a, b) = bounds(c);
-            *p = chunk(
-                c,
+        add_shares(ss, 0, &mut f[..ns], &mut t[..ns]);
+        for (k, p) in parts.iter_mut().enumerate() {
+            let (a, b) = (pieces[k].0 as usize, pieces[k].1 as usize);
+            *p = piece(
+                a,
                 &mut x[a..b],
                 &mut v[a..b],
                 &mut w[a..b],
@@ -212,6 +248,8 @@ pub fn finish(
         total.merge(p);
     }
     lists.finish_parts = parts;
+    lists.finish_pieces = pieces;
+    lists.finish_first = first;
     if matches!(mode, Finish::KickAndStart { .. }) {
         let r = lists.decide(kind, &total, n, t_next);
         lists.set_precomputed(r);

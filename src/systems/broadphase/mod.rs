@@ -167,8 +167,12 @@ pub struct Lists {
     scratch: PermuteScratch,
     /// Per-thread buffers of the history stash (workspace).
     stash_parts: Vec<Vec<(u32, u32, DVec3)>>,
-    /// Per-chunk partial sums of the end-of-step pass (workspace).
+    /// Per-piece partial sums of the end-of-step pass (workspace).
     pub finish_parts: Vec<Accum>,
+    /// Slot ranges of the pieces of the end-of-step pass, and each block's first piece
+    /// (workspace, see `integrate::finish`).
+    pub finish_pieces: Vec<(u32, u32)>,
+    pub finish_first: Vec<u32>,
 }
 
 impl Lists {

@@ -50,6 +50,9 @@ pub struct SsList {
     pub owner: Vec<u32>,
     /// Cross entries before each row, `n_small + 1` (the last is the total).
     pub cross_start: Vec<u32>,
+    /// Force block boundaries (slots), blocks + 1: `Neighbour::block` particles per block on
+    /// average, placed at equal estimated work (see [`balanced_bounds`]).
+    pub block_start: Vec<u32>,
     /// Per force block: the touching cross pairs of the last evaluation, in list order
     /// (capacity: the block's cross entries, so the step never allocates).
     pub shares: Vec<Vec<CrossShare>>,
@@ -72,11 +75,8 @@ pub struct CrossShare {
 #[derive(Debug, Default, Clone)]
 struct RowPart {
     nbr: Vec<u32>,
-    tmp: Vec<u32>,
     hood: Vec<(usize, usize, u32, DVec3)>,
-    n_cross: u32,
     offset: usize,
-    cross_offset: u32,
 }
 
 /// Rows per thread below which the list is built on one thread.
@@ -90,7 +90,6 @@ struct Geo<'a> {
     skin: f64,
     lx: f64,
     lz: f64,
-    block: usize,
 }
 
 /// The 13 forward neighbour cells of cell `lin` that hold particles: (slot range, image
@@ -132,21 +131,13 @@ fn forward_hood(g: &Geo, lin: usize, hood: &mut Vec<(usize, usize, u32, DVec3)>)
     }
 }
 
-/// Rows `i0 .. i0 + start.len()` into `part` (in-block partners first, then cross ones);
-/// `start`, `nin`, `cross` get each row's start, in-block count and first cross slot,
-/// relative to the part.
-fn rows(
-    g: &Geo,
-    i0: usize,
-    part: &mut RowPart,
-    start: &mut [u32],
-    nin_out: &mut [u32],
-    cross: &mut [u32],
-) {
-    let (x, radius, block) = (g.x, g.radius, g.block);
+/// Rows `i0 .. i0 + start.len()` into `part`, partners in scan order (own cell, then the
+/// forward cells); `start` gets each row's start relative to the part and `work` its
+/// estimated cost: entries + [`CONTACT_WORK`] × pairs touching now.
+fn rows(g: &Geo, i0: usize, part: &mut RowPart, start: &mut [u32], work: &mut [u32]) {
+    let (x, radius) = (g.x, g.radius);
     let i1 = i0 + start.len();
     part.nbr.clear();
-    part.n_cross = 0;
     let mut hood = std::mem::take(&mut part.hood);
     // the particles are stored in cell order: walk the cells, find each cell's forward
     // neighbour ranges once, then the rows of its particles
@@ -156,45 +147,63 @@ fn rows(
         let (_, cell_end) = g.grid.range(lin);
         forward_hood(g, lin, &mut hood);
         while i < cell_end.min(i1) {
-            start[i - i0] = part.nbr.len() as u32;
-            cross[i - i0] = part.n_cross;
-            part.tmp.clear();
-            let bi = i / block;
-            let (b_lo, b_hi) = (bi * block, (bi + 1) * block);
+            let a = part.nbr.len();
+            start[i - i0] = a as u32;
             let xi = x[i];
-            let ri = radius[i] + g.skin;
-            let mut nin = 0u32;
-            let mut take =
-                |j: usize, code: u32, shift: DVec3, nbr: &mut Vec<u32>, tmp: &mut Vec<u32>| {
-                    // SAFETY: j comes from a cell range, within 0..n
-                    let (xj, rj) = unsafe { (*x.get_unchecked(j), *radius.get_unchecked(j)) };
-                    let r = xi - xj - shift;
-                    let c = ri + rj;
-                    if r.length_squared() < c * c {
-                        let e = j as u32 | (code << 28);
-                        if j >= b_lo && j < b_hi {
-                            nbr.push(e);
-                            nin += 1;
-                        } else {
-                            tmp.push(e);
-                        }
-                    }
-                };
+            let ri = radius[i];
+            let mut touching = 0u32;
+            let mut take = |j: usize, code: u32, shift: DVec3, nbr: &mut Vec<u32>| {
+                // SAFETY: j comes from a cell range, within 0..n
+                let (xj, rj) = unsafe { (*x.get_unchecked(j), *radius.get_unchecked(j)) };
+                let r2 = (xi - xj - shift).length_squared();
+                let (c, t) = (ri + rj + g.skin, ri + rj);
+                if r2 < c * c {
+                    nbr.push(j as u32 | (code << 28));
+                    touching += (r2 < t * t) as u32;
+                }
+            };
             for j in (i + 1)..cell_end {
-                take(j, NO_SHIFT, DVec3::ZERO, &mut part.nbr, &mut part.tmp);
+                take(j, NO_SHIFT, DVec3::ZERO, &mut part.nbr);
             }
             for &(a, b, code, shift) in &hood {
                 for j in a..b {
-                    take(j, code, shift, &mut part.nbr, &mut part.tmp);
+                    take(j, code, shift, &mut part.nbr);
                 }
             }
-            nin_out[i - i0] = nin;
-            part.n_cross += part.tmp.len() as u32;
-            part.nbr.extend_from_slice(&part.tmp);
+            work[i - i0] = (part.nbr.len() - a) as u32 + CONTACT_WORK * touching;
             i += 1;
         }
     }
     part.hood = hood;
+}
+
+/// Cost of a contact relative to a list entry that is not one, for placing the block
+/// boundaries (the kernel and the force sums against the branch-free scan; measured on
+/// chute25, where the lower block holds the denser bed).
+const CONTACT_WORK: u32 = 8;
+
+/// Boundaries of `nblocks` blocks of consecutive rows with about equal total `work`
+/// (block k starts at the first row whose preceding work reaches k/nblocks of the total).
+fn balanced_bounds(work: &[u32], nblocks: usize, out: &mut Vec<u32>) {
+    let n = work.len();
+    out.clear();
+    out.push(0);
+    let total: u64 = work.iter().map(|&w| w as u64).sum();
+    if total == 0 {
+        // no pairs at all: equal particle counts
+        out.extend((1..nblocks).map(|k| (k * n / nblocks) as u32));
+    } else {
+        let (mut cum, mut i) = (0u64, 0usize);
+        for k in 1..nblocks {
+            let target = total * k as u64 / nblocks as u64;
+            while i < n && cum < target {
+                cum += work[i] as u64;
+                i += 1;
+            }
+            out.push(i as u32);
+        }
+    }
+    out.push(n as u32);
 }
 
 /// Forward half of the 26 neighbour offsets: (dy > 0) or (dy = 0, dz > 0) or (dy = dz = 0, dx > 0).
@@ -221,6 +230,18 @@ impl SsList {
     pub fn n_cross(&self) -> usize {
         self.cross_start.last().copied().unwrap_or(0) as usize
     }
+    /// Number of force blocks.
+    pub fn n_blocks(&self) -> usize {
+        self.block_start.len().saturating_sub(1)
+    }
+    /// Slot range of force block `b`.
+    #[inline]
+    pub fn block(&self, b: usize) -> (usize, usize) {
+        (
+            self.block_start[b] as usize,
+            self.block_start[b + 1] as usize,
+        )
+    }
 
     /// Build from the sorted small particles `x` (wrapped, storage order = cell order).
     ///
@@ -240,11 +261,7 @@ impl SsList {
         history: bool,
     ) {
         let n = x.len();
-        let nt = if n >= PARALLEL_ROWS {
-            team::threads()
-        } else {
-            1
-        };
+        let nt = super::rows_threads(n);
         self.start.clear();
         self.start.resize(n + 1, 0);
         self.nin.clear();
@@ -261,9 +278,9 @@ impl SsList {
             skin,
             lx,
             lz,
-            block,
         };
-        let (sp, np, cp) = (
+        // the cross_start array holds each row's work until the blocks are placed
+        let (sp, np, wp) = (
             SharedMut::new(&mut self.start),
             SharedMut::new(&mut self.nin),
             SharedMut::new(&mut self.cross_start),
@@ -278,19 +295,21 @@ impl SsList {
                     r.start,
                     &mut pp.slice(tid, tid + 1)[0],
                     sp.slice(r.start, r.end),
-                    np.slice(r.start, r.end),
-                    cp.slice(r.start, r.end),
+                    wp.slice(r.start, r.end),
                 )
             }
         };
         super::run_rows(nt, &find);
+        balanced_bounds(
+            &self.cross_start[..n],
+            n.div_ceil(block.max(1)),
+            &mut self.block_start,
+        );
         // offsets of the parts, in row order
-        let (mut total, mut n_cross) = (0usize, 0u32);
+        let mut total = 0usize;
         for part in &mut self.parts[..nt] {
             part.offset = total;
-            part.cross_offset = n_cross;
             total += part.nbr.len();
-            n_cross += part.n_cross;
         }
         self.nbr.clear();
         self.nbr.resize(total, 0);
@@ -300,15 +319,24 @@ impl SsList {
             SharedMut::new(&mut self.nbr),
             SharedMut::new(&mut self.owner),
         );
-        let parts = &self.parts[..nt];
+        let (parts, bounds) = (&self.parts[..nt], &self.block_start);
+        // each row into place: its partners in its own block first, then the others, each
+        // group in scan order
         let place = |tid: usize, m: usize| {
             let r = team::share(tid, m, n);
             let part = &parts[tid];
             let (off, len) = (part.offset, part.nbr.len());
+            let mut blk = bounds
+                .partition_point(|&b| b as usize <= r.start)
+                .saturating_sub(1);
             unsafe {
-                let (start, cross) = (sp.slice(r.start, r.end), cp.slice(r.start, r.end));
-                let owner = op.slice(off, off + len);
+                let (start, nin) = (sp.slice(r.start, r.end), np.slice(r.start, r.end));
+                let (owner, nbr) = (op.slice(off, off + len), ep.slice(off, off + len));
                 for (k, i) in r.clone().enumerate() {
+                    while bounds[blk + 1] as usize <= i {
+                        blk += 1;
+                    }
+                    let (lo, hi) = (bounds[blk], bounds[blk + 1]);
                     let a = start[k] as usize;
                     let b = if k + 1 < start.len() {
                         start[k + 1] as usize
@@ -316,26 +344,38 @@ impl SsList {
                         len
                     };
                     owner[a..b].fill(i as u32);
+                    let row = &part.nbr[a..b];
+                    let mut q = a;
+                    for &e in row.iter().filter(|&&e| (lo..hi).contains(&(e & J_MASK))) {
+                        nbr[q] = e;
+                        q += 1;
+                    }
+                    nin[k] = (q - a) as u32;
+                    for &e in row.iter().filter(|&&e| !(lo..hi).contains(&(e & J_MASK))) {
+                        nbr[q] = e;
+                        q += 1;
+                    }
                 }
                 for s in start.iter_mut() {
                     *s += off as u32;
                 }
-                for c in cross.iter_mut() {
-                    *c += part.cross_offset;
-                }
-                ep.slice(off, off + len).copy_from_slice(&part.nbr);
             }
         };
         super::run_rows(nt, &place);
         self.start[n] = total as u32;
-        self.cross_start[n] = n_cross;
+        self.cross_start[0] = 0;
+        for i in 0..n {
+            self.cross_start[i + 1] =
+                self.cross_start[i] + (self.start[i + 1] - self.start[i] - self.nin[i]);
+        }
         // one share buffer per block, large enough for all its cross entries
-        let nblocks = n.div_ceil(block);
+        let nblocks = self.n_blocks();
         self.shares.resize_with(nblocks, Vec::new);
         self.shares.truncate(nblocks);
         self.share_span.clear();
-        for (b, sh) in self.shares.iter_mut().enumerate() {
-            let (i0, i1) = (b * block, ((b + 1) * block).min(n));
+        for b in 0..nblocks {
+            let (i0, i1) = self.block(b);
+            let sh = &mut self.shares[b];
             sh.clear();
             sh.reserve((self.cross_start[i1] - self.cross_start[i0]) as usize);
             let (mut lo, mut hi) = (u32::MAX, 0);
@@ -414,11 +454,8 @@ mod tests {
                 let d = x[i] - x[j] - shifts[(e >> 28) as usize];
                 assert!(d.length() < 0.007, "pair {i}-{j} listed at {}", d.length());
                 assert_eq!(l.owner[p] as usize, i);
-                assert_eq!(
-                    k < l.nin[i] as usize,
-                    i / 2048 == j / 2048,
-                    "in-block first"
-                );
+                let blk = |s: usize| l.block_start.partition_point(|&b| b as usize <= s);
+                assert_eq!(k < l.nin[i] as usize, blk(i) == blk(j), "in-block first");
                 assert!(listed.insert((i.min(j), i.max(j))), "pair {i}-{j} twice");
             }
         }
@@ -433,20 +470,69 @@ mod tests {
         }
         assert_eq!(close, listed.len());
         assert!(l.n_cross() > 0 && l.n_cross() < l.n_pairs());
+        assert_eq!(l.n_blocks(), 3);
+        assert_eq!((l.block_start[0], l.block_start[3]), (0, n as u32));
         for (b, sh) in l.shares.iter().enumerate() {
-            let (i0, i1) = (b * 2048, ((b + 1) * 2048).min(n));
+            let (i0, i1) = l.block(b);
+            assert!(i1 > i0 + 1000, "block {b}: {i0}..{i1}");
             assert!(
                 sh.is_empty() && sh.capacity() >= (l.cross_start[i1] - l.cross_start[i0]) as usize
             );
+            let (lo, hi) = l.share_span[b];
+            for i in i0..i1 {
+                for &e in &l.nbr[(l.start[i] + l.nin[i]) as usize..l.start[i + 1] as usize] {
+                    assert!((lo..hi).contains(&(e & J_MASK)));
+                }
+            }
         }
         for threads in [2, 3] {
             let m = build(threads, &g, &x, &r);
             assert_eq!(
-                (&m.start, &m.nin, &m.nbr, &m.owner, &m.cross_start),
-                (&l.start, &l.nin, &l.nbr, &l.owner, &l.cross_start),
+                (
+                    &m.start,
+                    &m.nin,
+                    &m.nbr,
+                    &m.owner,
+                    &m.cross_start,
+                    &m.block_start
+                ),
+                (
+                    &l.start,
+                    &l.nin,
+                    &l.nbr,
+                    &l.owner,
+                    &l.cross_start,
+                    &l.block_start
+                ),
                 "{threads} threads"
             );
             assert_eq!(m.hist.len(), m.nbr.len());
         }
+    }
+
+    /// Blocks hold equal work up to one row: rows of work 30 then 10 (a dense bottom, a
+    /// dilute top) split in two at a quarter of the rows; no work at all splits by count.
+    #[test]
+    fn block_boundaries_balance_the_work() {
+        let mut work = vec![30u32; 1000];
+        work.extend(std::iter::repeat_n(10, 3000));
+        let mut b = vec![];
+        balanced_bounds(&work, 2, &mut b);
+        assert_eq!(b, vec![0, 1000, 4000]);
+        let sum = |r: std::ops::Range<usize>| work[r].iter().map(|&w| w as u64).sum::<u64>();
+        balanced_bounds(&work, 3, &mut b);
+        let (s0, s1, s2) = (
+            sum(0..b[1] as usize),
+            sum(b[1] as usize..b[2] as usize),
+            sum(b[2] as usize..4000),
+        );
+        assert!(
+            s0.abs_diff(s1) <= 30 && s1.abs_diff(s2) <= 30,
+            "{s0} {s1} {s2}"
+        );
+        balanced_bounds(&[0; 10], 3, &mut b);
+        assert_eq!(b, vec![0, 3, 6, 10]);
+        balanced_bounds(&[], 1, &mut b);
+        assert_eq!(b, vec![0, 0]);
     }
 }

@@ -464,6 +464,7 @@ struct SsRefs<'a> {
     owner: &'a [u32],
     nin: &'a [u32],
     nbr: &'a [u32],
+    block_start: &'a [u32],
 }
 
 /// Evaluate all contacts and add their forces to `st.f`, `st.t` (which hold gravity).
@@ -474,9 +475,7 @@ pub fn compute<L: Law>(
     work: &mut ForceWork,
     diag: bool,
 ) {
-    let ns_small = st.n_small;
-    let block = lists.block;
-    let nblocks = ns_small.div_ceil(block);
+    let nblocks = lists.ss.n_blocks();
     if work.diags.len() != nblocks + 1 {
         work.diags.resize_with(nblocks + 1, Diag::default);
     }
@@ -515,6 +514,7 @@ pub fn compute<L: Law>(
         owner: &ss.owner,
         nin: &ss.nin,
         nbr: &ss.nbr,
+        block_start: &ss.block_start,
     };
     let fp = SharedMut::new(f);
     let tp = SharedMut::new(t);
@@ -523,8 +523,10 @@ pub fn compute<L: Law>(
     let shp = SharedMut::new(&mut ss.shares);
     let history = <L::T as Tangential>::HISTORY;
     let run_block = |b: usize, d: &mut Diag| {
-        let i0 = b * block;
-        let i1 = ((b + 1) * block).min(ns_small);
+        let (i0, i1) = (
+            refs.block_start[b] as usize,
+            refs.block_start[b + 1] as usize,
+        );
         let (p0, p1) = (refs.start[i0] as usize, refs.start[i1] as usize);
         // SAFETY: blocks own disjoint slot ranges [i0, i1), pair ranges [p0, p1) (rows are
         // contiguous and ordered by slot) and their share buffer b.
