@@ -123,3 +123,31 @@ fn fused_steps_are_bit_identical_for_1_2_and_3_threads() {
         assert_same(&a, &b);
     }
 }
+
+/// The same with a tethered intruder (a large particle: its pieces of the end-of-step pass go
+/// to the last thread) on the quick chute (four 512-particle blocks).
+#[test]
+fn an_intruder_run_is_bit_identical_for_1_2_and_3_threads() {
+    let text = quick("VelocityVerlet");
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let mut s = sim(&text);
+            // into the packed bed (the intruder rests on it) and across the tilt
+            for _ in 0..s.model.settle_steps + 1000 {
+                s.step_fused(false);
+            }
+            s.step(false);
+            s
+        })
+    };
+    let a = run(1);
+    assert!(a.state.n() > a.state.n_small, "no large particle");
+    assert!(a.lists.ss.n_blocks() >= 3);
+    for threads in [2, 3] {
+        assert_same(&a, &run(threads));
+    }
+}
