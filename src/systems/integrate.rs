@@ -3,7 +3,7 @@
 //!
 //! 1. [`kick_drift`]: v ← v + (F/m) dt/2, ω ← ω + (τ/I) dt/2, x ← x + v dt
 //! 2. (forces at the new positions, with the half-step velocities)
-//! 3. [`finish`]: v ← v + (F/m) dt/2, ω ← ω + (τ/I) dt/2 (after gathering the cross-block
+//! 3. [`finish`]: v ← v + (F/m) dt/2, ω ← ω + (τ/I) dt/2 (after adding the cross-block
 //!    force shares; fused with step 1 of the next step when nothing observes in between)
 //!
 //! I = 2/5 m r². The synchronized variant differs only in the contact kinematics (see
@@ -58,7 +58,7 @@ pub fn kick_drift(st: &mut State, model: &Model) {
     }
 }
 
-/// What [`finish`] does after gathering the cross-block force shares.
+/// What [`finish`] does after adding the cross-block force shares.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Finish {
     /// Gather only (the forces of a fresh start).
