@@ -98,22 +98,9 @@ fn fused_steps_are_bit_identical_synchronized() {
 #[test]
 fn fused_steps_are_bit_identical_for_1_2_and_3_threads() {
     let text = std::fs::read_to_string("scenes/scaling/chute_16k.ron").unwrap();
-    let run = |threads: usize| {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap();
-        pool.install(|| {
-            let mut s = sim(&text);
-            // the bottom of the falling lattice reaches the base and packs: contacts,
-            // cross-block shares and rebuilds
-            for _ in 0..4000 {
-                s.step_fused(false);
-            }
-            s.step(false);
-            s
-        })
-    };
+    // the bottom of the falling lattice reaches the base and packs: contacts, cross-block
+    // shares and rebuilds
+    let run = |threads| stepped(&text, threads, |_| 4000);
     let a = run(1);
     assert!(a.state.n() >= 2 * 4096);
     assert!(a.lists.rebuilds >= 2, "only {} rebuilds", a.lists.rebuilds);
@@ -129,25 +116,32 @@ fn fused_steps_are_bit_identical_for_1_2_and_3_threads() {
 #[test]
 fn an_intruder_run_is_bit_identical_for_1_2_and_3_threads() {
     let text = quick("VelocityVerlet");
-    let run = |threads: usize| {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap();
-        pool.install(|| {
-            let mut s = sim(&text);
-            // into the packed bed (the intruder rests on it) and across the tilt
-            for _ in 0..s.model.settle_steps + 1000 {
-                s.step_fused(false);
-            }
-            s.step(false);
-            s
-        })
-    };
+    // into the packed bed (the intruder rests on it) and across the tilt
+    let run = |threads| stepped(&text, threads, |s| s.model.settle_steps + 1000);
     let a = run(1);
     assert!(a.state.n() > a.state.n_small, "no large particle");
     assert!(a.lists.ss.n_blocks() >= 3);
     for threads in [2, 3] {
         assert_same(&a, &run(threads));
     }
+}
+
+/// The scene run on `threads` threads for `steps(sim)` fused steps and one unfused one.
+fn stepped(
+    text: &str,
+    threads: usize,
+    steps: fn(&granlift::sim::Sim) -> u64,
+) -> granlift::sim::Sim {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    pool.install(|| {
+        let mut s = sim(text);
+        for _ in 0..steps(&s) {
+            s.step_fused(false);
+        }
+        s.step(false);
+        s
+    })
 }

@@ -92,6 +92,18 @@ struct Geo<'a> {
     lz: f64,
 }
 
+/// A periodic cell index `j` of `n` wrapped into the box, and the image shift it took.
+#[inline]
+fn wrap_cell(j: i32, n: i32) -> (i32, i32) {
+    if j < 0 {
+        (j + n, -1)
+    } else if j >= n {
+        (j - n, 1)
+    } else {
+        (j, 0)
+    }
+}
+
 /// The 13 forward neighbour cells of cell `lin` that hold particles: (slot range, image
 /// code, image shift).
 fn forward_hood(g: &Geo, lin: usize, hood: &mut Vec<(usize, usize, u32, DVec3)>) {
@@ -104,21 +116,7 @@ fn forward_hood(g: &Geo, lin: usize, hood: &mut Vec<(usize, usize, u32, DVec3)>)
         if jy < 0 || jy >= ny {
             continue;
         }
-        let (mut jx, mut jz, mut sx, mut sz) = (ix as i32 + dx, iz as i32 + dz, 0, 0);
-        if jx < 0 {
-            jx += nx;
-            sx = -1;
-        } else if jx >= nx {
-            jx -= nx;
-            sx = 1;
-        }
-        if jz < 0 {
-            jz += nz;
-            sz = -1;
-        } else if jz >= nz {
-            jz -= nz;
-            sz = 1;
-        }
+        let ((jx, sx), (jz, sz)) = (wrap_cell(ix as i32 + dx, nx), wrap_cell(iz as i32 + dz, nz));
         let (a, b) = grid.range(grid.linear(jx as usize, jy as usize, jz as usize));
         if b > a {
             hood.push((
