@@ -103,6 +103,8 @@ const FINISH_CHUNK: usize = 4096;
 /// `bounds`): `pieces` their slot ranges in order, `first[b]` the first piece of block b,
 /// `first[nb]` that of the large particles, `first[nb + 1]` the count.
 fn plan(bounds: &[u32], ns: usize, n: usize, pieces: &mut Vec<(u32, u32)>, first: &mut Vec<u32>) {
+    // the threads' slices below trust the pieces to tile [0, n)
+    assert!(bounds.len() < 2 || bounds.last() == Some(&(ns as u32)));
     pieces.clear();
     first.clear();
     let cut = |a: usize, b: usize, pieces: &mut Vec<(u32, u32)>| {

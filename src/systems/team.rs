@@ -12,8 +12,8 @@
 //!
 //! The split is static: thread `tid` of `n` takes [`share`]`(tid, n, items)`, so a thread
 //! works on the same particles pass after pass (its cache keeps them). Results never depend
-//! on `n`: every pass writes disjoint outputs per fixed-size block or chunk and reduces them
-//! in a fixed order.
+//! on `n`: every pass writes disjoint outputs per block or piece (fixed by the lists, not by
+//! `n`) and reduces them in a fixed order.
 //!
 //! One team per driving thread (thread-local), as large as `rayon::current_num_threads()`
 //! there, so `--threads` (a rayon pool) sizes it and concurrent simulations in one process

@@ -79,7 +79,7 @@ struct RowPart {
     offset: usize,
 }
 
-/// Rows per thread below which the list is built on one thread.
+/// Rows (small particles) below which the list is built on one thread.
 pub const PARALLEL_ROWS: usize = 4096;
 
 /// What the row search reads.
@@ -175,9 +175,9 @@ fn rows(g: &Geo, i0: usize, part: &mut RowPart, start: &mut [u32], work: &mut [u
     part.hood = hood;
 }
 
-/// Cost of a contact relative to a list entry that is not one, for placing the block
-/// boundaries (the kernel and the force sums against the branch-free scan; measured on
-/// chute25, where the lower block holds the denser bed).
+/// Extra cost of a contact over the list entry it also is (a row's work is its entries +
+/// CONTACT_WORK × its contacts), for placing the block boundaries: the kernel and the force
+/// sums against the branch-free scan; with it chute25's two blocks take equal time.
 const CONTACT_WORK: u32 = 8;
 
 /// Boundaries of `nblocks` blocks of consecutive rows with about equal total `work`
