@@ -83,7 +83,7 @@ fn add_shares(ss: &SsList, a: usize, f: &mut [DVec3], t: &mut [DVec3]) {
         if hi as usize <= a || lo as usize >= b {
             continue;
         }
-        for s in blk {
+        for s in &blk.0 {
             let j = s.j as usize;
             if j >= a && j < b {
                 f[j - a] -= s.f;

@@ -216,6 +216,14 @@ impl Drop for Team {
     }
 }
 
+/// A value alone on its cache lines (128 B: two lines, for the adjacent-line prefetcher), for
+/// per-block or per-thread workspace that different threads write in one pass: without the
+/// padding, `Vec` headers of neighbouring blocks share a line and every push of one thread
+/// invalidates the other's.
+#[derive(Debug, Default, Clone)]
+#[repr(align(128))]
+pub struct Padded<T>(pub T);
+
 /// A raw pointer the parts of a pass share to write disjoint ranges of one slice.
 pub struct SharedMut<T>(*mut T);
 impl<T> Clone for SharedMut<T> {

@@ -9,7 +9,7 @@
 //! list order whatever the thread count.
 
 use super::cell_grid::CellGrid;
-use crate::systems::team::{self, SharedMut};
+use crate::systems::team::{self, Padded, SharedMut};
 use glam::DVec3;
 
 /// j index bits of a list entry; the top 4 bits hold the image code.
@@ -55,7 +55,7 @@ pub struct SsList {
     pub block_start: Vec<u32>,
     /// Per force block: the touching cross pairs of the last evaluation, in list order
     /// (capacity: the block's cross entries, so the step never allocates).
-    pub shares: Vec<Vec<CrossShare>>,
+    pub shares: Vec<Padded<Vec<CrossShare>>>,
     /// Per force block: the smallest and one past the largest partner slot of its cross
     /// entries (its shares act only there; empty when it has none).
     pub share_span: Vec<(u32, u32)>,
@@ -368,12 +368,12 @@ impl SsList {
         }
         // one share buffer per block, large enough for all its cross entries
         let nblocks = self.n_blocks();
-        self.shares.resize_with(nblocks, Vec::new);
+        self.shares.resize_with(nblocks, Padded::default);
         self.shares.truncate(nblocks);
         self.share_span.clear();
         for b in 0..nblocks {
             let (i0, i1) = self.block(b);
-            let sh = &mut self.shares[b];
+            let sh = &mut self.shares[b].0;
             sh.clear();
             sh.reserve((self.cross_start[i1] - self.cross_start[i0]) as usize);
             let (mut lo, mut hi) = (u32::MAX, 0);
@@ -470,7 +470,7 @@ mod tests {
         assert!(l.n_cross() > 0 && l.n_cross() < l.n_pairs());
         assert_eq!(l.n_blocks(), 3);
         assert_eq!((l.block_start[0], l.block_start[3]), (0, n as u32));
-        for (b, sh) in l.shares.iter().enumerate() {
+        for (b, sh) in l.shares.iter().map(|s| &s.0).enumerate() {
             let (i0, i1) = l.block(b);
             assert!(i1 > i0 + 1000, "block {b}: {i0}..{i1}");
             assert!(

@@ -541,7 +541,7 @@ pub fn compute<L: Law>(
                 } else {
                     hp.slice(0, 0)
                 },
-                shares: &mut shp.slice(b, b + 1)[0],
+                shares: &mut shp.slice(b, b + 1)[0].0,
                 diag: d,
             }
         };
