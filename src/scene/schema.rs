@@ -343,11 +343,12 @@ pub struct Neighbour {
     /// Particles per force block, on average: a bed of n particles has ⌈n / block⌉ blocks,
     /// whose boundaries are placed at every list build at equal estimated work (per
     /// particle: its list entries plus 8 × its contacts), so a dense bottom block holds
-    /// fewer particles than a dilute top one. Results depend on the blocks (summation order) but not on the thread
-    /// count. Blocks are the parallel tasks of the contact and end-of-step passes; a touching
-    /// pair across two blocks goes through a buffer, so larger blocks mean fewer such pairs
-    /// but fewer tasks. The default 8192 gives chute25 (16,000 particles) two blocks, one
-    /// per core; with more threads on a small scene, choose about n / threads.
+    /// fewer particles than a dilute top one. Results depend on the blocks (summation
+    /// order) but not on the thread count. Blocks are the parallel tasks of the contact and
+    /// end-of-step passes; a touching pair across two blocks goes through a buffer, so
+    /// larger blocks mean fewer such pairs but fewer tasks. The default 8192 gives chute25
+    /// (16,000 particles) two blocks, one per core; with more threads on a small scene,
+    /// choose about n / threads.
     #[serde(default = "default_block")]
     pub block: usize,
 }

@@ -101,10 +101,16 @@ const FINISH_CHUNK: usize = 4096;
 
 /// The pieces of the end-of-step pass over `n` particles (`ns` small ones in force blocks
 /// `bounds`): `pieces` their slot ranges in order, `first[b]` the first piece of block b,
-/// `first[nb]` that of the large particles, `first[nb + 1]` the count.
-fn plan(bounds: &[u32], ns: usize, n: usize, pieces: &mut Vec<(u32, u32)>, first: &mut Vec<u32>) {
-    // the threads' slices below trust the pieces to tile [0, n)
-    assert!(bounds.len() < 2 || bounds.last() == Some(&(ns as u32)));
+/// `first[nb]` that of the large particles, `first[nb + 1]` the count. Made at every list
+/// build (the blocks change only there).
+pub(crate) fn plan(
+    bounds: &[u32],
+    ns: usize,
+    n: usize,
+    pieces: &mut Vec<(u32, u32)>,
+    first: &mut Vec<u32>,
+) {
+    assert!(bounds.len() >= 2 && bounds.last() == Some(&(ns as u32)));
     pieces.clear();
     first.clear();
     let cut = |a: usize, b: usize, pieces: &mut Vec<(u32, u32)>| {
@@ -115,14 +121,9 @@ fn plan(bounds: &[u32], ns: usize, n: usize, pieces: &mut Vec<(u32, u32)>, first
             s = e;
         }
     };
-    if bounds.len() >= 2 {
-        for w in bounds.windows(2) {
-            first.push(pieces.len() as u32);
-            cut(w[0] as usize, w[1] as usize, pieces);
-        }
-    } else {
-        first.push(0);
-        cut(0, ns, pieces);
+    for w in bounds.windows(2) {
+        first.push(pieces.len() as u32);
+        cut(w[0] as usize, w[1] as usize, pieces);
     }
     first.push(pieces.len() as u32);
     cut(ns, n, pieces);
@@ -157,11 +158,15 @@ pub fn finish(
         ..
     } = st;
     let mut parts = std::mem::take(&mut lists.finish_parts);
-    let (mut pieces, mut first) = (
-        std::mem::take(&mut lists.finish_pieces),
-        std::mem::take(&mut lists.finish_first),
+    let (pieces, first) = (&lists.finish_pieces, &lists.finish_first);
+    // the threads' slices below trust the pieces to tile [0, n) and the blocks [0, ns)
+    let covered = pieces.last().map_or(0, |p| p.1 as usize);
+    assert!(
+        covered == n
+            && first.len() == lists.ss.n_blocks() + 2
+            && lists.ss.block_start.last() == Some(&(ns as u32)),
+        "the end-of-step pass before the lists were built for these particles"
     );
-    plan(&lists.ss.block_start, ns, n, &mut pieces, &mut first);
     let ss = &lists.ss;
     let lists_ref: &crate::systems::broadphase::Lists = lists;
     let piece = |a0: usize,
@@ -250,8 +255,6 @@ pub fn finish(
         total.merge(p);
     }
     lists.finish_parts = parts;
-    lists.finish_pieces = pieces;
-    lists.finish_first = first;
     if matches!(mode, Finish::KickAndStart { .. }) {
         let r = lists.decide(kind, &total, n, t_next);
         lists.set_precomputed(r);

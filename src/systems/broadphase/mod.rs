@@ -169,8 +169,8 @@ pub struct Lists {
     stash_parts: Vec<Vec<(u32, u32, DVec3)>>,
     /// Per-piece partial sums of the end-of-step pass (workspace).
     pub finish_parts: Vec<Accum>,
-    /// Slot ranges of the pieces of the end-of-step pass, and each block's first piece
-    /// (workspace, see `integrate::finish`).
+    /// Slot ranges of the pieces of the end-of-step pass, and each block's first piece,
+    /// made at each build (workspace, see `integrate::plan`).
     pub finish_pieces: Vec<(u32, u32)>,
     pub finish_first: Vec<u32>,
 }
@@ -378,6 +378,13 @@ impl Lists {
             self.extra_hist.resize(self.extra.len(), DVec3::ZERO);
             self.wall_hist.resize(self.walls.len(), DVec3::ZERO);
         }
+        crate::systems::integrate::plan(
+            &self.ss.block_start,
+            ns,
+            st.n(),
+            &mut self.finish_pieces,
+            &mut self.finish_first,
+        );
         self.mark_near(st, model);
         self.common = DVec3::ZERO;
         self.c_max = (0..st.n()).map(|a| st.radius[a]).fold(0.0, f64::max)

@@ -3,8 +3,9 @@
 //!
 //! Order of summation (fixed by the lists, independent of the thread count):
 //! 1. small–small pairs, block by block (the force blocks of the list, `Neighbour::block`
-//!    slots on average, in parallel): a block owns the forces of its slots; a touching pair whose partner lies in another
-//!    block records the partner's share ([`CrossShare`]) in the block's buffer, in list order;
+//!    slots on average, in parallel): a block owns the forces of its slots; a touching pair
+//!    whose partner lies in another block records the partner's share ([`CrossShare`]) in
+//!    the block's buffer, in list order;
 //! 2. pairs with glued spheres and large particles, then walls (serial, list order);
 //! 3. (after the tether) the recorded shares, block by block in list order, each added by
 //!    the thread that owns its particle in [`crate::systems::integrate::finish`].
