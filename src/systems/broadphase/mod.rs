@@ -138,6 +138,9 @@ pub struct Lists {
     pub skin: f64,
     pub block: usize,
     pub history: bool,
+    /// Prefetch partners in the contact scan: `None` decides by the scene's size
+    /// ([`crate::systems::contact::prefetch::wanted`]); results are the same either way.
+    pub prefetch: Option<bool>,
     /// Rebuilds done so far.
     pub rebuilds: u64,
     /// Step of the last rebuild.

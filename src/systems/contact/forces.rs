@@ -15,6 +15,7 @@
 
 use super::kernel::pair_force;
 use super::params::PairParams;
+use super::prefetch;
 use super::traits::{Law, Tangential};
 use crate::scene::resolve::Model;
 use crate::state::State;
@@ -118,6 +119,8 @@ struct Ctx<'a> {
     shifts: &'a [DVec3; 9],
     dt: f64,
     diag: bool,
+    /// Prefetch the partners' data ahead of the scan ([`prefetch::wanted`]).
+    prefetch: bool,
 }
 
 /// Contacts per batch: the kernel runs over 8 lanes at a time (one AVX-512 register of f64).
@@ -373,6 +376,11 @@ fn small_block_impl<L: Law>(c: &Ctx, ss: &SsRefs, i0: usize, i1: usize, o: &mut 
         // in [i0, i1) and j and the image code were checked when the list was built; hist
         // covers this block's entries.
         let touching = unsafe {
+            if c.prefetch {
+                let q = (p + prefetch::DISTANCE).min(pb - 1);
+                let jq = (*ss.nbr.get_unchecked(q) & J_MASK) as usize;
+                prefetch::partner(c.x, c.v, c.w, o.f, o.t, jq, jq.wrapping_sub(o.i0));
+            }
             let i = *ss.owner.get_unchecked(p) as usize;
             debug_assert!(i >= i0 && i < i1);
             let xi = *c.x.get_unchecked(i);
@@ -508,6 +516,7 @@ pub fn compute<L: Law>(
         shifts: &lists.shifts,
         dt: model.dt,
         diag,
+        prefetch: lists.prefetch.unwrap_or_else(|| prefetch::wanted(x.len())),
     };
     let ss = &mut lists.ss;
     let refs = SsRefs {

@@ -10,6 +10,7 @@ pub mod kernel;
 pub mod normal_hertz;
 pub mod normal_hooke;
 pub mod params;
+pub mod prefetch;
 pub mod tangential_eq9_history;
 pub mod tangential_linear_history;
 pub mod tangential_none;

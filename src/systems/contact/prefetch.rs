@@ -1,0 +1,104 @@
+//! Software prefetch of the partners' data ahead of the contact scan, for scenes whose
+//! particles no longer fit the core's cache.
+//!
+//! The scan reads x_j of every list entry and the flush v_j, ω_j, F_j, τ_j of every contact.
+//! Along the Morton order most partners are near i in memory, but a pair that crosses a
+//! boundary of a large Morton cube reaches far back or ahead; once the particle arrays
+//! outgrow the L2 cache those reads miss, and the scan (whose next lane depends on the last
+//! test) waits on them. Prefetching the five lines of the partner `DISTANCE` entries ahead
+//! hides that latency. Measured in one process (variants alternating every 20 steps, which
+//! cancels this VM's drift; chute scenes of `benches/scaling.sh`; 2 MiB L2 per core): one
+//! thread +14 % at 1M particles and +7–12 % at 256k, two threads +14 % at 1M; but −7 % at 64k
+//! and −5 % at 16k, where the out-of-order core already overlaps the misses (they hit the
+//! L3) and the prefetches are pure overhead. So the scan prefetches only when the particles'
+//! hot arrays (x, v, ω, F, τ: 120 B per particle) exceed 8 L2 caches, 16 MiB here (from
+//! about 140k particles; [`wanted`]).
+//!
+//! A prefetch never changes a result (no fault, no store): bits are the same either way.
+
+use glam::DVec3;
+use std::sync::OnceLock;
+
+/// List entries between the entry being scanned and the one whose partner is prefetched.
+pub const DISTANCE: usize = 96;
+
+/// Bytes per particle of the arrays the contact pass reads at random (x, v, ω, F, τ).
+const HOT_BYTES: usize = 5 * 24;
+
+/// The L2 cache of CPU 0 in bytes (sysfs), or 1 MiB where it cannot be read.
+fn l2_bytes() -> usize {
+    static L2: OnceLock<usize> = OnceLock::new();
+    *L2.get_or_init(|| {
+        std::fs::read_to_string("/sys/devices/system/cpu/cpu0/cache/index2/size")
+            .ok()
+            .and_then(|s| parse_size(s.trim()))
+            .unwrap_or(1 << 20)
+    })
+}
+
+/// "2048K", "2M", "1048576" → bytes.
+fn parse_size(s: &str) -> Option<usize> {
+    let (num, mul) = match s.as_bytes().last()? {
+        b'K' | b'k' => (&s[..s.len() - 1], 1 << 10),
+        b'M' | b'm' => (&s[..s.len() - 1], 1 << 20),
+        b'G' | b'g' => (&s[..s.len() - 1], 1 << 30),
+        _ => (s, 1),
+    };
+    num.parse::<usize>().ok().map(|n| n * mul)
+}
+
+/// Whether the scan over `n` particles should prefetch (`GRANLIFT_PREFETCH=0|1` overrides,
+/// for measurements).
+pub fn wanted(n: usize) -> bool {
+    static FORCE: OnceLock<Option<bool>> = OnceLock::new();
+    let force = *FORCE.get_or_init(|| {
+        std::env::var("GRANLIFT_PREFETCH")
+            .ok()
+            .map(|v| v.trim() != "0")
+    });
+    force.unwrap_or(n * HOT_BYTES > 8 * l2_bytes())
+}
+
+/// Ask for the lines of particle j's x, v, ω and (offset `jf` in the block's slices) F, τ.
+/// Any index is allowed: prefetches of addresses outside the arrays are computed with
+/// wrapping arithmetic and never dereferenced.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub fn partner(
+    x: &[DVec3],
+    v: &[DVec3],
+    w: &[DVec3],
+    f: &[DVec3],
+    t: &[DVec3],
+    j: usize,
+    jf: usize,
+) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
+        // SAFETY: prefetch is a hint; it neither faults nor reads the data into registers.
+        unsafe {
+            _mm_prefetch::<_MM_HINT_T0>(x.as_ptr().wrapping_add(j) as *const i8);
+            _mm_prefetch::<_MM_HINT_T0>(v.as_ptr().wrapping_add(j) as *const i8);
+            _mm_prefetch::<_MM_HINT_T0>(w.as_ptr().wrapping_add(j) as *const i8);
+            _mm_prefetch::<_MM_HINT_T0>(f.as_ptr().wrapping_add(jf) as *const i8);
+            _mm_prefetch::<_MM_HINT_T0>(t.as_ptr().wrapping_add(jf) as *const i8);
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = (x, v, w, f, t, j, jf);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cache_sizes_parse_as_sysfs_writes_them() {
+        assert_eq!(parse_size("2048K"), Some(2 << 20));
+        assert_eq!(parse_size("1M"), Some(1 << 20));
+        assert_eq!(parse_size("524288"), Some(524288));
+        assert_eq!(parse_size("K"), None);
+        assert_eq!(parse_size(""), None);
+    }
+}
