@@ -417,5 +417,9 @@ fn a_checkpoint_without_advect_profile_starts_cleanly() {
     assert_eq!(r["steps"], 50);
     assert_eq!(r["particles"].as_u64(), Some(ck.state.n() as u64));
     assert!(r["particle_steps_per_s"].as_f64().unwrap() > 0.0);
+    // a small scene fits the caches: no partner prefetch (unless forced for a measurement)
+    if std::env::var_os("GRANLIFT_PREFETCH").is_none() {
+        assert_eq!(r["prefetch"], false);
+    }
     let _ = std::fs::remove_dir_all(a);
 }

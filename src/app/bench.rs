@@ -34,6 +34,9 @@ pub struct BenchResult {
     /// Peak resident memory of the process during the timed steps [MB] (Linux VmHWM, reset
     /// before the timed steps, so set-up transients such as a scene's particle list are out).
     pub peak_rss_mb: Option<f64>,
+    /// Whether the contact scan prefetched its partners (large scenes, see
+    /// `systems::contact::prefetch`).
+    pub prefetch: bool,
     #[serde(skip)]
     pub table: String,
 }
@@ -105,6 +108,10 @@ pub fn bench(sim: &mut Sim, steps: u64) -> BenchResult {
         mean_ux_m_s: sim.state.v.iter().map(|v| v.x).sum::<f64>() / n.max(1) as f64,
         breakdown_s: sim.timers.pairs(wall).into_iter().collect(),
         peak_rss_mb: peak_rss_mb(),
+        prefetch: sim
+            .lists
+            .prefetch
+            .unwrap_or_else(|| crate::systems::contact::prefetch::wanted(n)),
         table: sim.timers.table(wall),
     }
 }
@@ -128,7 +135,7 @@ pub fn report(r: &BenchResult) -> String {
     format!(
         "granlift bench: scene {}, {} particles, {} steps from t = {:.3} s on {} thread(s)\n\
          {:.4e} particle-steps/s ({:.3} s wall)\n\
-         neighbours/particle {:.2} (half list), contacts/particle {:.2}, {} rebuilds ({:.1} steps each), mean u_x {:.3} m/s, peak RSS {:.0} MB\n{}",
+         neighbours/particle {:.2} (half list), contacts/particle {:.2}, {} rebuilds ({:.1} steps each), mean u_x {:.3} m/s, peak RSS {:.0} MB, partner prefetch {}\n{}",
         r.scene,
         r.particles,
         r.steps,
@@ -142,6 +149,7 @@ pub fn report(r: &BenchResult) -> String {
         r.steps_per_rebuild,
         r.mean_ux_m_s,
         r.peak_rss_mb.unwrap_or(f64::NAN),
+        if r.prefetch { "on" } else { "off" },
         r.table
     )
 }
