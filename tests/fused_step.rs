@@ -60,23 +60,7 @@ fn assert_same(a: &granlift::sim::Sim, b: &granlift::sim::Sim) {
         .filter(|t| t.length_squared() > 0.0)
         .count();
     assert!(touching > 1000, "only {touching} particles in contact");
-    assert_eq!(a.state.n(), b.state.n());
-    for k in 0..a.state.n() {
-        assert_eq!(a.state.id[k], b.state.id[k]);
-        for (p, q) in [
-            (a.state.x[k], b.state.x[k]),
-            (a.state.v[k], b.state.v[k]),
-            (a.state.w[k], b.state.w[k]),
-            (a.state.f[k], b.state.f[k]),
-            (a.state.t[k], b.state.t[k]),
-        ] {
-            assert_eq!(
-                p.to_array().map(f64::to_bits),
-                q.to_array().map(f64::to_bits),
-                "slot {k}"
-            );
-        }
-    }
+    assert_same_particles(a, b);
     assert_eq!(a.spring_force.to_bits(), b.spring_force.to_bits());
     assert_eq!(a.tether_y.to_bits(), b.tether_y.to_bits());
 }

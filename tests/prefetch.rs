@@ -29,19 +29,5 @@ fn prefetching_partners_changes_no_bit() {
         .filter(|t| t.length_squared() > 0.0)
         .count();
     assert!(touching > 1000, "only {touching} particles in contact");
-    for k in 0..a.state.n() {
-        for (p, q) in [
-            (a.state.x[k], b.state.x[k]),
-            (a.state.v[k], b.state.v[k]),
-            (a.state.w[k], b.state.w[k]),
-            (a.state.f[k], b.state.f[k]),
-            (a.state.t[k], b.state.t[k]),
-        ] {
-            assert_eq!(
-                p.to_array().map(f64::to_bits),
-                q.to_array().map(f64::to_bits),
-                "slot {k}"
-            );
-        }
-    }
+    assert_same_particles(&a, &b);
 }

@@ -45,3 +45,24 @@ pub fn reference(name: &str) -> serde_json::Value {
         std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("cannot read {}: {e}", p.display()));
     serde_json::from_str(&text).expect("reference JSON")
 }
+
+/// Every particle's id, x, v, ω, F and τ agree to the bit.
+pub fn assert_same_particles(a: &Sim, b: &Sim) {
+    assert_eq!(a.state.n(), b.state.n());
+    for k in 0..a.state.n() {
+        assert_eq!(a.state.id[k], b.state.id[k]);
+        for (p, q) in [
+            (a.state.x[k], b.state.x[k]),
+            (a.state.v[k], b.state.v[k]),
+            (a.state.w[k], b.state.w[k]),
+            (a.state.f[k], b.state.f[k]),
+            (a.state.t[k], b.state.t[k]),
+        ] {
+            assert_eq!(
+                p.to_array().map(f64::to_bits),
+                q.to_array().map(f64::to_bits),
+                "slot {k}"
+            );
+        }
+    }
+}
