@@ -22,12 +22,5 @@ fn prefetching_partners_changes_no_bit() {
     a.step(false);
     b.step(false);
     assert!(a.lists.rebuilds >= 3 && a.lists.ss.n_blocks() > 2);
-    let touching = a
-        .state
-        .t
-        .iter()
-        .filter(|t| t.length_squared() > 0.0)
-        .count();
-    assert!(touching > 1000, "only {touching} particles in contact");
     assert_same_particles(&a, &b);
 }

@@ -46,8 +46,16 @@ pub fn reference(name: &str) -> serde_json::Value {
     serde_json::from_str(&text).expect("reference JSON")
 }
 
-/// Every particle's id, x, v, ω, F and τ agree to the bit.
+/// A bed with contacts (more than 1000 particles feel a torque, so the comparison covers the
+/// contact forces), and every particle's id, x, v, ω, F and τ agree to the bit.
 pub fn assert_same_particles(a: &Sim, b: &Sim) {
+    let touching = a
+        .state
+        .t
+        .iter()
+        .filter(|t| t.length_squared() > 0.0)
+        .count();
+    assert!(touching > 1000, "only {touching} particles in contact");
     assert_eq!(a.state.n(), b.state.n());
     for k in 0..a.state.n() {
         assert_eq!(a.state.id[k], b.state.id[k]);
