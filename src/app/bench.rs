@@ -108,10 +108,7 @@ pub fn bench(sim: &mut Sim, steps: u64) -> BenchResult {
         mean_ux_m_s: sim.state.v.iter().map(|v| v.x).sum::<f64>() / n.max(1) as f64,
         breakdown_s: sim.timers.pairs(wall).into_iter().collect(),
         peak_rss_mb: peak_rss_mb(),
-        prefetch: sim
-            .lists
-            .prefetch
-            .unwrap_or_else(|| crate::systems::contact::prefetch::wanted(n)),
+        prefetch: sim.lists.prefetch_on(n),
         table: sim.timers.table(wall),
     }
 }

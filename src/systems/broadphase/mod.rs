@@ -191,6 +191,13 @@ impl Lists {
         }
     }
 
+    /// Whether the contact scan over `n` particles prefetches its partners: the override
+    /// [`Self::prefetch`], else by size ([`crate::systems::contact::prefetch::wanted`]).
+    pub fn prefetch_on(&self, n: usize) -> bool {
+        self.prefetch
+            .unwrap_or_else(|| crate::systems::contact::prefetch::wanted(n))
+    }
+
     /// Neighbour-list entries per mobile particle (half list, all kinds).
     pub fn entries_per_particle(&self, n: usize) -> f64 {
         (self.ss.n_pairs() + self.extra.len() + self.walls.len()) as f64 / n.max(1) as f64

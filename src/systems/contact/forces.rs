@@ -119,7 +119,7 @@ struct Ctx<'a> {
     shifts: &'a [DVec3; 9],
     dt: f64,
     diag: bool,
-    /// Prefetch the partners' data ahead of the scan ([`prefetch::wanted`]).
+    /// Prefetch the partners' data ahead of the scan ([`Lists::prefetch_on`]).
     prefetch: bool,
 }
 
@@ -516,7 +516,7 @@ pub fn compute<L: Law>(
         shifts: &lists.shifts,
         dt: model.dt,
         diag,
-        prefetch: lists.prefetch.unwrap_or_else(|| prefetch::wanted(x.len())),
+        prefetch: lists.prefetch_on(x.len()),
     };
     let ss = &mut lists.ss;
     let refs = SsRefs {

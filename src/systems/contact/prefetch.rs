@@ -63,7 +63,6 @@ pub fn wanted(n: usize) -> bool {
 /// Any index is allowed: prefetches of addresses outside the arrays are computed with
 /// wrapping arithmetic and never dereferenced.
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
 pub fn partner(
     x: &[DVec3],
     v: &[DVec3],
