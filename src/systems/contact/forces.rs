@@ -380,6 +380,10 @@ fn small_block_impl<L: Law>(c: &Ctx, ss: &SsRefs, i0: usize, i1: usize, o: &mut 
                 let q = (p + prefetch::DISTANCE).min(pb - 1);
                 let jq = (*ss.nbr.get_unchecked(q) & J_MASK) as usize;
                 prefetch::partner(c.x, c.v, c.w, o.f, o.t, jq, jq.wrapping_sub(o.i0));
+                prefetch::entries(ss.owner, ss.nbr, q + prefetch::LIST_AHEAD);
+                if history {
+                    prefetch::history(o.hist, q - o.p0);
+                }
             }
             let i = *ss.owner.get_unchecked(p) as usize;
             debug_assert!(i >= i0 && i < i1);

@@ -14,6 +14,17 @@
 //! hot arrays (x, v, ω, F, τ: 120 B per particle) exceed 8 L2 caches, 16 MiB here (from
 //! about 140k particles; [`wanted`]).
 //!
+//! The same scan also asks for the lines of its own streams ahead: the ξ of the entry
+//! `DISTANCE` ahead ([`history`]) and the row and neighbour words `DISTANCE + LIST_AHEAD`
+//! ahead ([`entries`]), so that the neighbour word the partner prefetch loads is in cache.
+//! The hardware prefetcher alone leaves those sequential streams short once they come from
+//! memory. Measured in one process (ABBA windows of 10 steps, rebuild and diagnostic steps
+//! not counted, one thread): ξ prefetch over partners only, +9 % at 1M, +12 % at 256k
+//! (two threads +8 %, +18 %); the row and neighbour words on top, +7..9 % at 1M, ±0 at 256k;
+//! all of it against no prefetch at all: +18 % at 1M, +35 % at 256k, −3.5 % at 64k, −7.6 %
+//! at 16k (so the threshold stays). Also tried: radius and species of the partner (−2..−3 %),
+//! the i-side x, v, ω, F, τ (+2.6 % at 1M, −6 % at 256k); both dropped.
+//!
 //! A prefetch never changes a result (no fault, no store): bits are the same either way.
 
 use glam::DVec3;
@@ -21,6 +32,10 @@ use std::sync::OnceLock;
 
 /// List entries between the entry being scanned and the one whose partner is prefetched.
 pub const DISTANCE: usize = 96;
+
+/// List entries beyond [`DISTANCE`] whose row and neighbour words are prefetched (the scan
+/// loads the neighbour word at `DISTANCE` to find the partner, so that load must hit).
+pub const LIST_AHEAD: usize = 64;
 
 /// Bytes per particle of the arrays the contact pass reads at random (x, v, ω, F, τ).
 const HOT_BYTES: usize = 5 * 24;
@@ -86,6 +101,37 @@ pub fn partner(
     }
     #[cfg(not(target_arch = "x86_64"))]
     let _ = (x, v, w, f, t, j, jf);
+}
+
+/// Ask for the line of list entry `q`'s row (`owner`) and neighbour word (`nbr`); `q` may
+/// lie past the ends (wrapping address arithmetic, never dereferenced).
+#[inline(always)]
+pub fn entries(owner: &[u32], nbr: &[u32], q: usize) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
+        // SAFETY: prefetch is a hint; it neither faults nor reads the data into registers.
+        unsafe {
+            _mm_prefetch::<_MM_HINT_T0>(owner.as_ptr().wrapping_add(q) as *const i8);
+            _mm_prefetch::<_MM_HINT_T0>(nbr.as_ptr().wrapping_add(q) as *const i8);
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = (owner, nbr, q);
+}
+
+/// Ask for the line of the tangential history ξ of the block's entry `q` (the scan reads
+/// and masks every entry's ξ).
+#[inline(always)]
+pub fn history(hist: &[DVec3], q: usize) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
+        // SAFETY: as in `entries`.
+        unsafe { _mm_prefetch::<_MM_HINT_T0>(hist.as_ptr().wrapping_add(q) as *const i8) };
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = (hist, q);
 }
 
 #[cfg(test)]
