@@ -130,6 +130,11 @@ enum Command {
         /// Print one JSON object instead of the table.
         #[arg(long)]
         json: bool,
+        /// Alternate the contact scan's prefetch off and on during the timed steps and
+        /// report the time per step of each (an in-process A/B comparison; the prefetch
+        /// changes no result).
+        #[arg(long)]
+        ab_prefetch: bool,
     },
 }
 
@@ -310,6 +315,7 @@ fn main() -> ExitCode {
             warmup,
             tile_from,
             json,
+            ab_prefetch,
         } => {
             let (mut s, _) = match load(&scene) {
                 Ok(x) => x,
@@ -334,7 +340,7 @@ fn main() -> ExitCode {
                 // the tiled particle list has done its job; keep it out of the memory figure
                 sim.scene.particles = Vec::new();
                 sim.scene.glued = Vec::new();
-                Ok::<_, String>(granlift::app::bench::bench(&mut sim, steps))
+                Ok::<_, String>(granlift::app::bench::bench(&mut sim, steps, ab_prefetch))
             });
             match res {
                 Ok(r) => {

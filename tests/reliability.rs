@@ -423,3 +423,65 @@ fn a_checkpoint_without_advect_profile_starts_cleanly() {
     }
     let _ = std::fs::remove_dir_all(a);
 }
+
+/// `bench --ab-prefetch` times both prefetch settings in one process: both get counted steps
+/// (the first 40, rebuild and diagnostic steps left out), the speeds are finite, and the text
+/// report says it. Timings are not asserted (this is a measurement, not a timed test).
+#[test]
+fn bench_ab_prefetch_reports_both_settings() {
+    let a = tmp("abprefetch");
+    run_to_end(&a, &["--duration", "0.01"]);
+    let args = |json: bool| {
+        let mut v = vec![
+            "bench",
+            "scenes/tests/resume.ron",
+            "--from",
+            a.to_str().unwrap(),
+            "--steps",
+            "200",
+            "--ab-prefetch",
+        ];
+        if json {
+            v.push("--json");
+        }
+        granlift(&v)
+    };
+    let o = args(true);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let r: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let ab = &r["ab_prefetch"];
+    let (off, on) = (
+        ab["off_steps"].as_u64().unwrap(),
+        ab["on_steps"].as_u64().unwrap(),
+    );
+    // 160 steps after the first 40, in windows off, on, on, off: 80 each, less the
+    // rebuild and diagnostic steps
+    assert!(off + on <= 160 && off > 40 && on > 40, "{ab}");
+    let s = ab["on_over_off"].as_f64().unwrap();
+    assert!(s.is_finite() && s > 0.0, "{ab}");
+    assert!(ab["off_ms_per_step"].as_f64().unwrap() > 0.0);
+    // the run's own setting is reported as it would be without the comparison
+    if std::env::var_os("GRANLIFT_PREFETCH").is_none() {
+        assert_eq!(r["prefetch"], false);
+    }
+    let o = args(false);
+    assert!(o.status.success());
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        text.contains("A/B partner prefetch") && text.contains("speed on/off"),
+        "{text}"
+    );
+    // without the option there is no comparison
+    let o = granlift(&[
+        "bench",
+        "scenes/tests/resume.ron",
+        "--from",
+        a.to_str().unwrap(),
+        "--steps",
+        "20",
+        "--json",
+    ]);
+    let r: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(r["ab_prefetch"].is_null());
+    let _ = std::fs::remove_dir_all(a);
+}

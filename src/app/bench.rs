@@ -5,6 +5,16 @@
 //! untimed warm-up of `--warmup` seconds from the scene's initial packing. The timed steps
 //! run with the scene's default diagnostic cadence (every `watchdog.every` steps), as a run
 //! would, but write no files.
+//!
+//! `--ab-prefetch` measures what the contact scan's prefetch (`systems::contact::prefetch`)
+//! gains on this scene and machine within one process: the timed steps alternate it off and
+//! on in windows of 10 steps in the order off, on, on, off (so a linear drift of the machine's
+//! speed cancels), and the time per step is summed per setting over the steps that are
+//! comparable: not the first 40 (caches and pages still cold), not a step that rebuilds the
+//! lists and not a diagnostic step (both come at step counts of their own, which would
+//! otherwise fall into one setting's windows more often than the other's). The prefetch
+//! changes no bit, so both settings follow the same trajectory. On this project's noisy VM
+//! an A/A run (the same code in both settings) reads 0.985–1.006.
 
 use crate::output::checkpoint;
 use crate::output::timing::Timers;
@@ -37,8 +47,32 @@ pub struct BenchResult {
     /// Whether the contact scan prefetched its partners (large scenes, see
     /// `systems::contact::prefetch`).
     pub prefetch: bool,
+    /// The in-process comparison of `--ab-prefetch` (absent otherwise).
+    pub ab_prefetch: Option<AbPrefetch>,
     #[serde(skip)]
     pub table: String,
+}
+
+/// Time per step with the prefetch off and on, from one `--ab-prefetch` run.
+#[derive(Debug, Clone, Serialize)]
+pub struct AbPrefetch {
+    pub off_ms_per_step: f64,
+    pub on_ms_per_step: f64,
+    /// Steps counted per setting.
+    pub off_steps: u64,
+    pub on_steps: u64,
+    /// Speed with the prefetch over speed without.
+    pub on_over_off: f64,
+}
+
+/// Windows of the A/B comparison, in steps.
+const AB_WINDOW: u64 = 10;
+/// Steps of the A/B comparison not counted at the start.
+const AB_SKIP: u64 = 40;
+
+/// The prefetch setting of timed step `k` of an A/B run: off, on, on, off, repeated.
+fn ab_setting(k: u64) -> bool {
+    matches!((k / AB_WINDOW) % 4, 1 | 2)
 }
 
 /// Prepare the developed state.
@@ -67,8 +101,9 @@ pub fn prepare(scene: &Scene, from: Option<&Path>, warmup_s: f64) -> Result<Sim,
     Ok(sim)
 }
 
-/// Time `steps` steps.
-pub fn bench(sim: &mut Sim, steps: u64) -> BenchResult {
+/// Time `steps` steps; with `ab_prefetch`, alternate the contact prefetch (see the module
+/// doc).
+pub fn bench(sim: &mut Sim, steps: u64, ab_prefetch: bool) -> BenchResult {
     let every = sim.scene.watchdog.every.max(1);
     sim.timers = Timers::default();
     let r0 = sim.lists.rebuilds;
@@ -77,7 +112,16 @@ pub fn bench(sim: &mut Sim, steps: u64) -> BenchResult {
     let mut samples = 0u64;
     reset_peak_rss();
     let t0 = Instant::now();
+    let prefetch_before = sim.lists.prefetch;
+    let mut ab_s = [0.0f64; 2];
+    let mut ab_n = [0u64; 2];
     for k in 0..steps {
+        let setting = ab_setting(k);
+        if ab_prefetch {
+            sim.lists.prefetch = Some(setting);
+        }
+        let rebuilds_before = sim.lists.rebuilds;
+        let t_step = Instant::now();
         let diag = (sim.state.step + 1).is_multiple_of(every) || k + 1 == steps;
         // the contact counts do not need a synchronous state; only the last step does
         if k + 1 == steps {
@@ -85,12 +129,27 @@ pub fn bench(sim: &mut Sim, steps: u64) -> BenchResult {
         } else {
             sim.step_fused(diag);
         }
+        if ab_prefetch && k >= AB_SKIP && !diag && sim.lists.rebuilds == rebuilds_before {
+            ab_s[setting as usize] += t_step.elapsed().as_secs_f64();
+            ab_n[setting as usize] += 1;
+        }
         if diag {
             contacts += sim.forces.contacts();
             samples += 1;
         }
     }
     let wall = t0.elapsed().as_secs_f64();
+    sim.lists.prefetch = prefetch_before;
+    let ab_prefetch = ab_prefetch.then(|| {
+        let ms = |i: usize| 1e3 * ab_s[i] / ab_n[i].max(1) as f64;
+        AbPrefetch {
+            off_ms_per_step: ms(0),
+            on_ms_per_step: ms(1),
+            off_steps: ab_n[0],
+            on_steps: ab_n[1],
+            on_over_off: ms(0) / ms(1),
+        }
+    });
     let n = sim.state.n();
     let rebuilds = sim.lists.rebuilds - r0;
     BenchResult {
@@ -109,6 +168,7 @@ pub fn bench(sim: &mut Sim, steps: u64) -> BenchResult {
         breakdown_s: sim.timers.pairs(wall).into_iter().collect(),
         peak_rss_mb: peak_rss_mb(),
         prefetch: sim.lists.prefetch_on(n),
+        ab_prefetch,
         table: sim.timers.table(wall),
     }
 }
@@ -129,10 +189,17 @@ pub fn peak_rss_mb() -> Option<f64> {
 
 /// The human-readable report.
 pub fn report(r: &BenchResult) -> String {
+    let ab = match &r.ab_prefetch {
+        Some(a) => format!(
+            "A/B partner prefetch (windows off, on, on, off of {AB_WINDOW} steps; not counted: the first {AB_SKIP} steps, rebuild and diagnostic steps): off {:.3} ms/step ({} steps), on {:.3} ms/step ({} steps), speed on/off {:.4}\n",
+            a.off_ms_per_step, a.off_steps, a.on_ms_per_step, a.on_steps, a.on_over_off
+        ),
+        None => String::new(),
+    };
     format!(
         "granlift bench: scene {}, {} particles, {} steps from t = {:.3} s on {} thread(s)\n\
          {:.4e} particle-steps/s ({:.3} s wall)\n\
-         neighbours/particle {:.2} (half list), contacts/particle {:.2}, {} rebuilds ({:.1} steps each), mean u_x {:.3} m/s, peak RSS {:.0} MB, partner prefetch {}\n{}",
+         neighbours/particle {:.2} (half list), contacts/particle {:.2}, {} rebuilds ({:.1} steps each), mean u_x {:.3} m/s, peak RSS {:.0} MB, partner prefetch {}\n{}{}",
         r.scene,
         r.particles,
         r.steps,
@@ -147,6 +214,20 @@ pub fn report(r: &BenchResult) -> String {
         r.mean_ux_m_s,
         r.peak_rss_mb.unwrap_or(f64::NAN),
         if r.prefetch { "on" } else { "off" },
+        ab,
         r.table
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ab_windows_run_off_on_on_off() {
+        let w: Vec<bool> = (0..8).map(|k| ab_setting(k * AB_WINDOW)).collect();
+        assert_eq!(w, [false, true, true, false, false, true, true, false]);
+        // a window keeps its setting for all its steps
+        assert!((10..20).all(ab_setting) && !(30..40).any(ab_setting));
+    }
 }
