@@ -6,13 +6,15 @@
 //! boundary of a large Morton cube reaches far back or ahead; once the particle arrays
 //! outgrow the L2 cache those reads miss, and the scan (whose next lane depends on the last
 //! test) waits on them. Prefetching the five lines of the partner `DISTANCE` entries ahead
-//! hides that latency. Measured in one process (variants alternating every 20 steps, which
-//! cancels this VM's drift; chute scenes of `benches/scaling.sh`; 2 MiB L2 per core): one
-//! thread +14 % at 1M particles and +7–12 % at 256k, two threads +14 % at 1M; but −7 % at 64k
-//! and −5 % at 16k, where the out-of-order core already overlaps the misses (they hit the
-//! L3) and the prefetches are pure overhead. So the scan prefetches only when the particles'
-//! hot arrays (x, v, ω, F, τ: 120 B per particle) exceed 8 L2 caches, 16 MiB here (from
-//! about 140k particles; [`wanted`]).
+//! hides that latency. Where the particles fit the caches, the out-of-order core already
+//! overlaps the misses (they hit the L3) and the prefetches are overhead, so the scan
+//! prefetches only when the hot arrays (x, v, ω, F, τ: 120 B per particle) of one thread's
+//! share of the particles exceed 4 L2 caches: 8 MiB here, from about 70k particles on one
+//! thread and 140k on two ([`wanted`]). Measured with `granlift bench --ab-prefetch` (2 MiB L2
+//! per core, chute scenes of `scenes/scaling/`; speed with /
+//! without): one thread 16k 0.924, 64k 0.967, 1.062, 1.018 (three runs, the later two in a
+//! slow spell), 96k 1.215, 128k 1.215, 256k 1.450, 1M 1.170; two threads 96k 1.015, 256k
+//! 1.286, 1M 1.232.
 //!
 //! The same scan also asks for the lines of its own streams ahead: the ξ of the entry
 //! `DISTANCE` ahead ([`history`]) and the row and neighbour words `DISTANCE + LIST_AHEAD`
@@ -62,8 +64,8 @@ fn parse_size(s: &str) -> Option<usize> {
     num.parse::<usize>().ok().map(|n| n * mul)
 }
 
-/// Whether the scan over `n` particles should prefetch (`GRANLIFT_PREFETCH=0|1` overrides,
-/// for measurements).
+/// Whether the scan over `n` particles, on the current number of threads, should prefetch
+/// (`GRANLIFT_PREFETCH=0|1` overrides, for measurements).
 pub fn wanted(n: usize) -> bool {
     static FORCE: OnceLock<Option<bool>> = OnceLock::new();
     let force = *FORCE.get_or_init(|| {
@@ -71,7 +73,8 @@ pub fn wanted(n: usize) -> bool {
             .ok()
             .map(|v| v.trim() != "0")
     });
-    force.unwrap_or(n * HOT_BYTES > 8 * l2_bytes())
+    let threads = crate::systems::team::threads();
+    force.unwrap_or(n * HOT_BYTES > 4 * l2_bytes() * threads)
 }
 
 /// Ask for the lines of particle j's x, v, ω and (offset `jf` in the block's slices) F, τ.
