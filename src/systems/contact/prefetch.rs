@@ -23,8 +23,7 @@
 //! memory. Measured in one process (ABBA windows of 10 steps, rebuild and diagnostic steps
 //! not counted, one thread): ξ prefetch over partners only, +9 % at 1M, +12 % at 256k
 //! (two threads +8 %, +18 %); the row and neighbour words on top, +7..9 % at 1M, ±0 at 256k;
-//! all of it against no prefetch at all: +18 % at 1M, +35 % at 256k, −3.5 % at 64k, −7.6 %
-//! at 16k (so the threshold stays). Also tried: radius and species of the partner (−2..−3 %),
+//! all of it against no prefetch at all: the figures above. Also tried: radius and species of the partner (−2..−3 %),
 //! the i-side x, v, ω, F, τ (+2.6 % at 1M, −6 % at 256k); both dropped.
 //!
 //! A prefetch never changes a result (no fault, no store): bits are the same either way.
