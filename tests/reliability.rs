@@ -431,20 +431,22 @@ fn a_checkpoint_without_advect_profile_starts_cleanly() {
 fn bench_ab_prefetch_reports_both_settings() {
     let a = tmp("abprefetch");
     run_to_end(&a, &["--duration", "0.01"]);
-    let args = |json: bool| {
+    let bench = |extra: &[&str]| {
         let mut v = vec![
             "bench",
             "scenes/tests/resume.ron",
             "--from",
             a.to_str().unwrap(),
-            "--steps",
-            "200",
-            "--ab-prefetch",
         ];
+        v.extend_from_slice(extra);
+        granlift(&v)
+    };
+    let args = |json: bool| {
+        let mut v = vec!["--steps", "200", "--ab-prefetch"];
         if json {
             v.push("--json");
         }
-        granlift(&v)
+        bench(&v)
     };
     let o = args(true);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -472,15 +474,7 @@ fn bench_ab_prefetch_reports_both_settings() {
         "{text}"
     );
     // without the option there is no comparison
-    let o = granlift(&[
-        "bench",
-        "scenes/tests/resume.ron",
-        "--from",
-        a.to_str().unwrap(),
-        "--steps",
-        "20",
-        "--json",
-    ]);
+    let o = bench(&["--steps", "20", "--json"]);
     let r: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert!(r["ab_prefetch"].is_null());
     let _ = std::fs::remove_dir_all(a);

@@ -138,7 +138,7 @@ pub struct Lists {
     pub skin: f64,
     pub block: usize,
     pub history: bool,
-    /// Prefetch partners in the contact scan: `None` decides by the scene's size
+    /// Prefetch in the contact scan: `None` decides by the particles per thread
     /// ([`crate::systems::contact::prefetch::wanted`]); results are the same either way.
     pub prefetch: Option<bool>,
     /// Rebuilds done so far.
@@ -192,7 +192,8 @@ impl Lists {
     }
 
     /// Whether the contact scan over `n` particles prefetches its partners: the override
-    /// [`Self::prefetch`], else by size ([`crate::systems::contact::prefetch::wanted`]).
+    /// [`Self::prefetch`], else by particles per thread
+    /// ([`crate::systems::contact::prefetch::wanted`]).
     pub fn prefetch_on(&self, n: usize) -> bool {
         self.prefetch
             .unwrap_or_else(|| crate::systems::contact::prefetch::wanted(n))

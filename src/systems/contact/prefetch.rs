@@ -72,13 +72,29 @@ pub fn wanted(n: usize) -> bool {
             .ok()
             .map(|v| v.trim() != "0")
     });
-    let threads = crate::systems::team::threads();
-    force.unwrap_or(n * HOT_BYTES > 4 * l2_bytes() * threads)
+    force.unwrap_or_else(|| worth_it(n, crate::systems::team::threads(), l2_bytes()))
+}
+
+/// The rule: one thread's share of the hot arrays exceeds 4 L2 caches.
+fn worth_it(n: usize, threads: usize, l2: usize) -> bool {
+    n * HOT_BYTES > 4 * l2 * threads.max(1)
+}
+
+/// Ask for the cache line holding `a[k]`. Any `k` is allowed: the address is computed with
+/// wrapping arithmetic and never dereferenced.
+#[inline(always)]
+fn line<T>(a: &[T], k: usize) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
+        // SAFETY: prefetch is a hint; it neither faults nor reads the data into registers.
+        unsafe { _mm_prefetch::<_MM_HINT_T0>(a.as_ptr().wrapping_add(k) as *const i8) };
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = (a, k);
 }
 
 /// Ask for the lines of particle j's x, v, ω and (offset `jf` in the block's slices) F, τ.
-/// Any index is allowed: prefetches of addresses outside the arrays are computed with
-/// wrapping arithmetic and never dereferenced.
 #[inline(always)]
 pub fn partner(
     x: &[DVec3],
@@ -89,51 +105,26 @@ pub fn partner(
     j: usize,
     jf: usize,
 ) {
-    #[cfg(target_arch = "x86_64")]
-    {
-        use std::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
-        // SAFETY: prefetch is a hint; it neither faults nor reads the data into registers.
-        unsafe {
-            _mm_prefetch::<_MM_HINT_T0>(x.as_ptr().wrapping_add(j) as *const i8);
-            _mm_prefetch::<_MM_HINT_T0>(v.as_ptr().wrapping_add(j) as *const i8);
-            _mm_prefetch::<_MM_HINT_T0>(w.as_ptr().wrapping_add(j) as *const i8);
-            _mm_prefetch::<_MM_HINT_T0>(f.as_ptr().wrapping_add(jf) as *const i8);
-            _mm_prefetch::<_MM_HINT_T0>(t.as_ptr().wrapping_add(jf) as *const i8);
-        }
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    let _ = (x, v, w, f, t, j, jf);
+    line(x, j);
+    line(v, j);
+    line(w, j);
+    line(f, jf);
+    line(t, jf);
 }
 
 /// Ask for the line of list entry `q`'s row (`owner`) and neighbour word (`nbr`); `q` may
-/// lie past the ends (wrapping address arithmetic, never dereferenced).
+/// lie past the ends.
 #[inline(always)]
 pub fn entries(owner: &[u32], nbr: &[u32], q: usize) {
-    #[cfg(target_arch = "x86_64")]
-    {
-        use std::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
-        // SAFETY: prefetch is a hint; it neither faults nor reads the data into registers.
-        unsafe {
-            _mm_prefetch::<_MM_HINT_T0>(owner.as_ptr().wrapping_add(q) as *const i8);
-            _mm_prefetch::<_MM_HINT_T0>(nbr.as_ptr().wrapping_add(q) as *const i8);
-        }
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    let _ = (owner, nbr, q);
+    line(owner, q);
+    line(nbr, q);
 }
 
 /// Ask for the line of the tangential history ξ of the block's entry `q` (the scan reads
 /// and masks every entry's ξ).
 #[inline(always)]
 pub fn history(hist: &[DVec3], q: usize) {
-    #[cfg(target_arch = "x86_64")]
-    {
-        use std::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
-        // SAFETY: as in `entries`.
-        unsafe { _mm_prefetch::<_MM_HINT_T0>(hist.as_ptr().wrapping_add(q) as *const i8) };
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    let _ = (hist, q);
+    line(hist, q);
 }
 
 #[cfg(test)]
@@ -147,5 +138,15 @@ mod tests {
         assert_eq!(parse_size("524288"), Some(524288));
         assert_eq!(parse_size("K"), None);
         assert_eq!(parse_size(""), None);
+    }
+
+    #[test]
+    fn prefetch_only_where_a_threads_share_outgrows_four_l2_caches() {
+        let l2 = 2 << 20;
+        // 120 B per particle: 8 MiB per thread is 69,905 particles
+        assert!(!worth_it(16_000, 1, l2) && !worth_it(64_000, 1, l2));
+        assert!(worth_it(96_000, 1, l2) && !worth_it(96_000, 2, l2));
+        assert!(worth_it(256_000, 2, l2) && worth_it(1_024_000, 2, l2));
+        assert!(!worth_it(69_905, 1, l2) && worth_it(69_906, 1, l2));
     }
 }
