@@ -115,6 +115,8 @@ pub struct Model {
     pub rho_ref: f64,
     /// Per species: mass [kg], 1/m, 1/I (dense, for the hot loops).
     pub sp_mass: Vec<f64>,
+    /// Radius per species [m] (every particle has its species' radius).
+    pub sp_radius: Vec<f64>,
     pub sp_inv_mass: Vec<f64>,
     pub sp_inv_inertia: Vec<f64>,
 }
@@ -328,6 +330,7 @@ pub fn resolve(scene: &Scene) -> Model {
         d_ref,
         rho_ref,
         sp_mass: species.iter().map(|s| s.mass).collect(),
+        sp_radius: species.iter().map(|s| s.radius).collect(),
         sp_inv_mass: species.iter().map(|s| s.inv_mass).collect(),
         sp_inv_inertia: species.iter().map(|s| s.inv_inertia).collect(),
         species,

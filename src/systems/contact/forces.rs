@@ -112,7 +112,10 @@ struct Ctx<'a> {
     x: &'a [DVec3],
     v: &'a [DVec3],
     w: &'a [DVec3],
-    radius: &'a [f64],
+    /// Radius by species [m]: the pair loops read a particle's radius from its species
+    /// (one byte per particle, 1 MB at a million particles) rather than from the 8 B per
+    /// particle radius array, whose partner reads miss the cache once the scene outgrows it.
+    sp_radius: &'a [f64],
     species: &'a [u8],
     pair: &'a [PairParams],
     ns: usize,
@@ -121,6 +124,21 @@ struct Ctx<'a> {
     diag: bool,
     /// Prefetch the partners' data ahead of the scan ([`Lists::prefetch_on`]).
     prefetch: bool,
+}
+
+impl Ctx<'_> {
+    /// Radius of small particle `a` [m], from its species.
+    ///
+    /// # Safety
+    /// `a` must be a slot of the small particles.
+    #[inline(always)]
+    unsafe fn radius_of(&self, a: usize) -> f64 {
+        unsafe {
+            *self
+                .sp_radius
+                .get_unchecked(*self.species.get_unchecked(a) as usize)
+        }
+    }
 }
 
 /// Contacts per batch: the kernel runs over 8 lanes at a time (one AVX-512 register of f64).
@@ -256,7 +274,7 @@ fn flush<L: Law>(b: &mut Batch, c: &Ctx, ss: &SsRefs, o: &mut BlockOut) {
             let r = *c.x.get_unchecked(i)
                 - *c.x.get_unchecked(j)
                 - *c.shifts.get_unchecked((e >> 28) as usize);
-            let (ri, rj) = (*c.radius.get_unchecked(i), *c.radius.get_unchecked(j));
+            let (ri, rj) = (c.radius_of(i), c.radius_of(j));
             let pm = *ss.start.get_unchecked(i) as usize + *ss.nin.get_unchecked(i) as usize;
             b.j[l] = j as u32;
             b.cross[l] = p >= pm;
@@ -308,7 +326,7 @@ fn flush<L: Law>(b: &mut Batch, c: &Ctx, ss: &SsRefs, o: &mut BlockOut) {
                 ti = DVec3::ZERO;
                 cur = i;
             }
-            let (ri, rj) = (*c.radius.get_unchecked(i), *c.radius.get_unchecked(j));
+            let (ri, rj) = (c.radius_of(i), c.radius_of(j));
             fi += fo;
             ti -= co * ri;
             if !b.cross[l] {
@@ -388,12 +406,12 @@ fn small_block_impl<L: Law>(c: &Ctx, ss: &SsRefs, i0: usize, i1: usize, o: &mut 
             let i = *ss.owner.get_unchecked(p) as usize;
             debug_assert!(i >= i0 && i < i1);
             let xi = *c.x.get_unchecked(i);
-            let ri = *c.radius.get_unchecked(i);
+            let ri = c.radius_of(i);
             let e = *ss.nbr.get_unchecked(p);
             let j = (e & J_MASK) as usize;
             debug_assert!(j < c.x.len());
             let r = xi - *c.x.get_unchecked(j) - *c.shifts.get_unchecked((e >> 28) as usize);
-            let rs = ri + *c.radius.get_unchecked(j);
+            let rs = ri + c.radius_of(j);
             let touching = r.length_squared() < rs * rs;
             if history {
                 let h = o.hist.get_unchecked_mut(p - o.p0);
@@ -509,11 +527,17 @@ pub fn compute<L: Law>(
         glued,
         ..
     } = st;
+    debug_assert!(
+        radius
+            .iter()
+            .zip(species.iter())
+            .all(|(&r, &s)| r == model.sp_radius[s as usize])
+    );
     let c = Ctx {
         x,
         v,
         w,
-        radius,
+        sp_radius: &model.sp_radius,
         species,
         pair: &model.pair,
         ns: model.ns(),
