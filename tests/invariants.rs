@@ -3,6 +3,9 @@
 //!   to zero, and the total momentum stays constant over many steps.
 //! - Periodic images: a pair straddling the x or z boundary gets the same force and torques
 //!   as the same pair shifted inside the box.
+//! - The rough base: every overlapping (particle, glued sphere) pair, found here by brute
+//!   force over all pairs and images, is a glued contact of the force pass (whose glued pairs
+//!   are evaluated block by block), and the particles' forces balance the base's reaction.
 //!
 //! Tolerances are rounding: forces are summed from O(100) terms of similar size, so the sum
 //! is zero to ~1e-13 of Σ|F|; positions near the boundary carry 1 ulp of the box length
@@ -33,6 +36,26 @@ fn gas_scene(parts: &[P9], large: bool) -> String {
     )
 }
 
+/// Particles (species "bed") placed among the glued spheres of a rough base, no gravity,
+/// force blocks of 64 particles.
+fn base_scene(parts: &[P9]) -> String {
+    let ps: String = parts
+        .iter()
+        .map(|p| {
+            format!(
+                "Particle(species: \"bed\", position: ({:e}, {:e}, {:e}), velocity: ({:e}, {:e}, {:e}), omega: ({:e}, {:e}, {:e})),",
+                p.0, p.1, p.2, p.3, p.4, p.5, p.6, p.7, p.8
+            )
+        })
+        .collect();
+    format!(
+        "Scene(name: \"base\", seed: 3, domain: Domain(lx: 0.03, lz: 0.03), gravity: Gravity(g: 0.0, theta_deg: 0.0),
+         species: [Species(name: \"bed\", diameter: 0.005, density: 2500.0), Species(name: \"base\", diameter: 0.01, density: 2500.0)],
+         contact: {TABLE1}, particles: [{ps}], base: RoughBase(species: \"base\", coverage: 0.45),
+         time: Time(dt: 1e-6, duration: 1.0), neighbour: Neighbour(skin: 0.002, block: 64))"
+    )
+}
+
 fn momentum(s: &granlift::sim::Sim) -> (DVec3, f64) {
     let mut p = DVec3::ZERO;
     let mut scale = 0.0;
@@ -42,6 +65,15 @@ fn momentum(s: &granlift::sim::Sim) -> (DVec3, f64) {
         scale += m * s.state.v[a].length();
     }
     (p, scale)
+}
+
+prop_compose! {
+    fn near_base()(x in 0.0..0.03f64, y in 0.004..0.014f64, z in 0.0..0.03f64,
+                   vx in -1.0..1.0f64, vy in -1.0..1.0f64, vz in -1.0..1.0f64,
+                   w in -200.0..200.0f64)
+                  -> P9 {
+        (x, y, z, vx, vy, vz, w, -w, 0.5 * w)
+    }
 }
 
 prop_compose! {
@@ -105,5 +137,53 @@ proptest! {
         for (p, q) in [(e.0, i.0), (e.1, i.1), (e.2, i.2), (e.3, i.3)] {
             prop_assert!((p - q).length() <= 1e-8 * scale, "edge {p:?} vs inside {q:?}");
         }
+    }
+
+    #[test]
+    fn every_glued_overlap_is_a_contact_and_the_base_balances_the_particles(
+        parts in proptest::collection::vec(near_base(), 100..220),
+    ) {
+        use granlift::systems::contact::forces::PartnerKind;
+        let s = sim(&base_scene(&parts));
+        // the force pass at the start ran with diagnostics: its glued contacts
+        let mut found: Vec<(u32, u32)> = s
+            .forces
+            .records()
+            .filter(|r| r.kind == PartnerKind::Glued)
+            .map(|r| (s.state.id[r.a as usize], r.b))
+            .collect();
+        found.sort_unstable();
+        // brute force over every particle, glued sphere and periodic image
+        let (st, l) = (&s.state, 0.03);
+        let mut want = vec![];
+        for a in 0..st.n_small {
+            for g in 0..st.glued.len() {
+                let rs = st.radius[a] + st.glued.radius[g];
+                let d = st.x[a] - st.glued.x[g];
+                let close = (-1..=1).any(|sx| {
+                    (-1..=1).any(|sz| {
+                        (d - DVec3::new(sx as f64 * l, 0.0, sz as f64 * l)).length() < rs
+                    })
+                });
+                if close {
+                    want.push((st.id[a], g as u32));
+                }
+            }
+        }
+        want.sort_unstable();
+        prop_assert!(!want.is_empty() && s.lists.ss.n_blocks() > 1);
+        prop_assert_eq!(found, want);
+        // no gravity: the particles' forces (shares gathered) balance the base and the plate
+        let mut sum = s.forces.glued_reaction;
+        let mut mag = s.forces.glued_reaction.length();
+        for r in &s.forces.wall_reaction {
+            sum += *r;
+            mag += r.length();
+        }
+        for a in 0..st.n() {
+            sum += st.f[a];
+            mag += st.f[a].length();
+        }
+        prop_assert!(sum.length() <= 1e-13 * mag, "ΣF + R = {sum:?}, Σ|F| = {mag}");
     }
 }

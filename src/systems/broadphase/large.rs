@@ -73,14 +73,22 @@ pub fn for_cells_within(grid: &CellGrid, c: DVec3, reach: f64, mut visit: impl F
     }
 }
 
-/// Build the extra pairs from the (wrapped) reference positions.
+/// Build the extra pairs from the (wrapped) reference positions: first the pairs of small
+/// particles with glued spheres, ordered by small particle (then glued sphere), then the
+/// pairs of each large sphere. Returns the number of the former.
+///
+/// The glued pairs are ordered by particle so that the contact pass can evaluate each force
+/// block's glued pairs in the block's task, right after its sphere pairs, where its particles
+/// are in cache (and on its thread): a particle's glued pairs keep their order, and they come
+/// after all its block pairs and before the large-sphere and wall pairs either way, so each
+/// particle's force is summed in the same order as by one serial pass after the blocks.
 pub fn build_extra(
     out: &mut Vec<ExtraPair>,
     grid: &CellGrid,
     st: &State,
     model: &Model,
     skin: f64,
-) {
+) -> usize {
     out.clear();
     let ns = model.ns();
     let (lx, lz) = (model.lx, model.lz);
@@ -106,6 +114,9 @@ pub fn build_extra(
             }
         });
     }
+    // (a, g) is unique: each slot is visited once per glued sphere
+    out.sort_unstable_by_key(|e| (e.a, e.b));
+    let n_glued_small = out.len();
     // large mobile spheres
     for a in ns_small..st.n() {
         let ca = st.x_ref[a];
@@ -154,6 +165,18 @@ pub fn build_extra(
             }
         }
     }
+    n_glued_small
+}
+
+/// Where each force block's glued pairs start among the first pairs of `extra` (those of
+/// small particles with glued spheres, ordered by particle), blocks + 1 entries.
+pub fn glued_by_block(extra: &[ExtraPair], block_start: &[u32], out: &mut Vec<u32>) {
+    out.clear();
+    out.extend(
+        block_start
+            .iter()
+            .map(|&s| extra.partition_point(|e| e.a < s) as u32),
+    );
 }
 
 /// A sphere–wall candidate: mobile slot `a` against wall `wall`.
@@ -177,5 +200,28 @@ pub fn build_walls(out: &mut Vec<WallPair>, st: &State, model: &Model, skin: f64
                 });
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn glued_pairs_split_at_the_block_starts() {
+        let pair = |a| ExtraPair {
+            a,
+            b: 0,
+            glued: true,
+            code: 4,
+            pp: 0,
+        };
+        let extra: Vec<_> = [0, 0, 2, 3, 6, 6, 9].into_iter().map(pair).collect();
+        let mut out = vec![];
+        glued_by_block(&extra, &[0, 3, 7, 10], &mut out);
+        assert_eq!(out, vec![0, 3, 6, 7]);
+        // a block without glued pairs gets an empty range
+        glued_by_block(&extra, &[0, 1, 2, 10], &mut out);
+        assert_eq!(out, vec![0, 2, 2, 7]);
     }
 }

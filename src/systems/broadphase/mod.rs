@@ -129,8 +129,13 @@ fn run_rows(nt: usize, f: &(dyn Fn(usize, usize) + Sync)) {
 pub struct Lists {
     pub grid: CellGrid,
     pub ss: SsList,
+    /// Pairs outside the small–small list: first those of small particles with glued
+    /// spheres (by particle), then those of the large spheres ([`build_extra`]).
     pub extra: Vec<ExtraPair>,
     pub extra_hist: Vec<DVec3>,
+    /// Per force block (blocks + 1): where its particles' glued pairs start in `extra`; the
+    /// last is where the large spheres' pairs start.
+    pub glued_start: Vec<u32>,
     pub walls: Vec<WallPair>,
     pub wall_hist: Vec<DVec3>,
     /// Image shift vectors by code.
@@ -381,7 +386,13 @@ impl Lists {
             self.block,
             self.history,
         );
-        build_extra(&mut self.extra, &self.grid, st, model, self.skin);
+        let n_glued = build_extra(&mut self.extra, &self.grid, st, model, self.skin);
+        large::glued_by_block(
+            &self.extra[..n_glued],
+            &self.ss.block_start,
+            &mut self.glued_start,
+        );
+        debug_assert_eq!(self.glued_start.last(), Some(&(n_glued as u32)));
         build_walls(&mut self.walls, st, model, self.skin);
         self.extra_hist.clear();
         self.wall_hist.clear();

@@ -6,8 +6,10 @@
 //!    slots on average, in parallel): a block owns the forces of its slots; a touching pair
 //!    whose partner lies in another block records the partner's share ([`CrossShare`]) in
 //!    the block's buffer, in list order;
-//! 2. pairs with glued spheres and large particles, then walls (serial, list order);
-//! 3. (after the tether) the recorded shares, block by block in list order, each added by
+//! 2. each block's pairs of its particles with glued spheres, in its task right after its
+//!    sphere pairs (by particle, then glued sphere);
+//! 3. pairs of large particles, then walls (serial, list order);
+//! 4. (after the tether) the recorded shares, block by block in list order, each added by
 //!    the thread that owns its particle in [`crate::systems::integrate::finish`].
 //!
 //! With `diag` the pass also counts contacts, finds the largest overlap and records every
@@ -20,6 +22,7 @@ use super::traits::{Law, Tangential};
 use crate::scene::resolve::Model;
 use crate::state::State;
 use crate::systems::broadphase::Lists;
+use crate::systems::broadphase::large::ExtraPair;
 use crate::systems::broadphase::pair_list::{CrossShare, J_MASK};
 use crate::systems::team::{self, SharedMut};
 use glam::DVec3;
@@ -53,6 +56,9 @@ pub struct Diag {
     /// The pair of the largest overlap: (slot a, partner, kind).
     pub worst: Option<(u32, u32, PartnerKind)>,
     pub records: Vec<ContactRecord>,
+    /// Force of the block's particles on the glued spheres, every evaluation (not only
+    /// diagnostic ones) [N].
+    pub glued_reaction: DVec3,
 }
 
 impl Diag {
@@ -116,6 +122,9 @@ struct Ctx<'a> {
     /// (one byte per particle, 1 MB at a million particles) rather than from the 8 B per
     /// particle radius array, whose partner reads miss the cache once the scene outgrows it.
     sp_radius: &'a [f64],
+    glued_x: &'a [DVec3],
+    glued_radius: &'a [f64],
+    pair_glued: &'a [PairParams],
     species: &'a [u8],
     pair: &'a [PairParams],
     ns: usize,
@@ -252,6 +261,9 @@ struct BlockOut<'a> {
     t: &'a mut [DVec3],
     hist: &'a mut [DVec3],
     shares: &'a mut Vec<CrossShare>,
+    /// The block's pairs with glued spheres (by particle) and their histories.
+    glued: &'a [ExtraPair],
+    glued_hist: &'a mut [DVec3],
     diag: &'a mut Diag,
 }
 
@@ -436,6 +448,54 @@ fn small_block_impl<L: Law>(c: &Ctx, ss: &SsRefs, i0: usize, i1: usize, o: &mut 
     }
 }
 
+/// The pairs of the block's particles with glued spheres, after its sphere pairs (see
+/// [`crate::systems::broadphase::large::build_extra`] for why the sums keep their order).
+fn glued_pairs<L: Law>(c: &Ctx, shifts: &[DVec3; 9], o: &mut BlockOut) {
+    let history = <L::T as Tangential>::HISTORY;
+    let mut dummy = DVec3::ZERO;
+    let mut reaction = DVec3::ZERO;
+    for (k, e) in o.glued.iter().enumerate() {
+        let (a, g) = (e.a as usize, e.b as usize);
+        debug_assert!(e.glued && a >= o.i0 && a - o.i0 < o.f.len());
+        let (ra, rg) = (c.sp_radius[c.species[a] as usize], c.glued_radius[g]);
+        let rs = ra + rg;
+        let r = c.x[a] - c.glued_x[g] - shifts[e.code as usize];
+        let r2 = r.length_squared();
+        let h = if history {
+            &mut o.glued_hist[k]
+        } else {
+            &mut dummy
+        };
+        if r2 >= rs * rs {
+            if history {
+                *h = DVec3::ZERO;
+            }
+            continue;
+        }
+        let dist = r2.sqrt();
+        let delta = rs - dist;
+        let pp = &c.pair_glued[e.pp as usize];
+        // the operations of the serial pass with a glued partner (v = ω = 0), so that the
+        // bits are those of evaluating it there (a zero ω R term can turn −0 into +0)
+        let (dv, rw) = (c.v[a] - DVec3::ZERO, c.w[a] * ra + DVec3::ZERO * rg);
+        let out = pair_force::<L>(pp, r, dist, delta, dv, rw, h, c.dt);
+        o.f[a - o.i0] += out.f;
+        o.t[a - o.i0] -= out.c * ra;
+        reaction -= out.f;
+        if c.diag {
+            o.diag.note(
+                e.a,
+                e.b,
+                PartnerKind::Glued,
+                delta / (2.0 * ra.min(rg)),
+                out.f,
+                r,
+            );
+        }
+    }
+    o.diag.glued_reaction = reaction;
+}
+
 /// The block loop compiled for AVX-512.
 ///
 /// # Safety
@@ -539,6 +599,9 @@ pub fn compute<L: Law>(
         w,
         sp_radius: &model.sp_radius,
         species,
+        glued_x: &glued.x,
+        glued_radius: &glued.radius,
+        pair_glued: &model.pair_glued,
         pair: &model.pair,
         ns: model.ns(),
         shifts: &lists.shifts,
@@ -560,14 +623,20 @@ pub fn compute<L: Law>(
     debug_assert_eq!(ss.shares.len(), nblocks);
     let shp = SharedMut::new(&mut ss.shares);
     let history = <L::T as Tangential>::HISTORY;
+    let (extra, glued_start) = (&lists.extra, &lists.glued_start);
+    assert!(glued_start.len() == nblocks + 1 && glued_start[nblocks] as usize <= extra.len());
+    let ghp = SharedMut::new(&mut lists.extra_hist);
+    let shifts = &lists.shifts;
     let run_block = |b: usize, d: &mut Diag| {
         let (i0, i1) = (
             refs.block_start[b] as usize,
             refs.block_start[b + 1] as usize,
         );
         let (p0, p1) = (refs.start[i0] as usize, refs.start[i1] as usize);
+        let (g0, g1) = (glued_start[b] as usize, glued_start[b + 1] as usize);
         // SAFETY: blocks own disjoint slot ranges [i0, i1), pair ranges [p0, p1) (rows are
-        // contiguous and ordered by slot) and their share buffer b.
+        // contiguous and ordered by slot), glued pair ranges [g0, g1) (ordered by slot) and
+        // their share buffer b.
         let mut o = unsafe {
             BlockOut {
                 i0,
@@ -580,10 +649,17 @@ pub fn compute<L: Law>(
                     hp.slice(0, 0)
                 },
                 shares: &mut shp.slice(b, b + 1)[0].0,
+                glued: &extra[g0..g1],
+                glued_hist: if history {
+                    ghp.slice(g0, g1)
+                } else {
+                    ghp.slice(0, 0)
+                },
                 diag: d,
             }
         };
         small_block::<L>(&c, &refs, i0, i1, &mut o);
+        glued_pairs::<L>(&c, shifts, &mut o);
     };
     let (block_diags, _) = work.diags.split_at_mut(nblocks);
     if nblocks > 1 {
@@ -602,11 +678,15 @@ pub fn compute<L: Law>(
         }
     }
     // the cross shares are added to their particles by `integrate::finish`
-    // serial pass: glued spheres, large particles, walls
-    let d = &mut work.diags[nblocks];
+    // serial pass: the large particles' pairs (with small, large and glued spheres), walls
     let mut dummy = DVec3::ZERO;
-    let mut glued_reaction = DVec3::ZERO;
-    for (k, e) in lists.extra.iter().enumerate() {
+    // the blocks' glued reactions in block order, then the large spheres'
+    let mut glued_reaction = work.diags[..nblocks]
+        .iter()
+        .fold(DVec3::ZERO, |s, d| s + d.glued_reaction);
+    let d = &mut work.diags[nblocks];
+    let n_glued = lists.glued_start[nblocks] as usize;
+    for (k, e) in lists.extra.iter().enumerate().skip(n_glued) {
         let (a, b) = (e.a as usize, e.b as usize);
         let (xb, vb, wb, rb) = if e.glued {
             (glued.x[b], DVec3::ZERO, DVec3::ZERO, glued.radius[b])
