@@ -15,7 +15,7 @@
 //! With `diag` the pass also counts contacts, finds the largest overlap and records every
 //! contact's force and branch vector for the coarse-graining probes.
 
-use super::kernel::pair_force;
+use super::kernel::{PairOut, pair_force};
 use super::params::PairParams;
 use super::prefetch;
 use super::traits::{Law, Tangential};
@@ -448,9 +448,32 @@ fn small_block_impl<L: Law>(c: &Ctx, ss: &SsRefs, i0: usize, i1: usize, o: &mut 
     }
 }
 
+/// A pair outside the small–small list (branch vector `r`, radii summing to `rs`, relative
+/// velocity `dv` and ω R sum `rw`): its force and overlap δ if the spheres overlap, else
+/// `None` with the history ξ reset.
+#[inline(always)]
+fn extra_pair<L: Law>(
+    pp: &PairParams,
+    r: DVec3,
+    rs: f64,
+    dv: DVec3,
+    rw: DVec3,
+    h: &mut DVec3,
+    dt: f64,
+) -> Option<(PairOut, f64)> {
+    let r2 = r.length_squared();
+    if r2 >= rs * rs {
+        *h = DVec3::ZERO;
+        return None;
+    }
+    let dist = r2.sqrt();
+    let delta = rs - dist;
+    Some((pair_force::<L>(pp, r, dist, delta, dv, rw, h, dt), delta))
+}
+
 /// The pairs of the block's particles with glued spheres, after its sphere pairs (see
 /// [`crate::systems::broadphase::large::build_extra`] for why the sums keep their order).
-fn glued_pairs<L: Law>(c: &Ctx, shifts: &[DVec3; 9], o: &mut BlockOut) {
+fn glued_pairs<L: Law>(c: &Ctx, o: &mut BlockOut) {
     let history = <L::T as Tangential>::HISTORY;
     let mut dummy = DVec3::ZERO;
     let mut reaction = DVec3::ZERO;
@@ -459,26 +482,19 @@ fn glued_pairs<L: Law>(c: &Ctx, shifts: &[DVec3; 9], o: &mut BlockOut) {
         debug_assert!(e.glued && a >= o.i0 && a - o.i0 < o.f.len());
         let (ra, rg) = (c.sp_radius[c.species[a] as usize], c.glued_radius[g]);
         let rs = ra + rg;
-        let r = c.x[a] - c.glued_x[g] - shifts[e.code as usize];
-        let r2 = r.length_squared();
+        let r = c.x[a] - c.glued_x[g] - c.shifts[e.code as usize];
         let h = if history {
             &mut o.glued_hist[k]
         } else {
             &mut dummy
         };
-        if r2 >= rs * rs {
-            if history {
-                *h = DVec3::ZERO;
-            }
-            continue;
-        }
-        let dist = r2.sqrt();
-        let delta = rs - dist;
-        let pp = &c.pair_glued[e.pp as usize];
         // the operations of the serial pass with a glued partner (v = ω = 0), so that the
         // bits are those of evaluating it there (a zero ω R term can turn −0 into +0)
         let (dv, rw) = (c.v[a] - DVec3::ZERO, c.w[a] * ra + DVec3::ZERO * rg);
-        let out = pair_force::<L>(pp, r, dist, delta, dv, rw, h, c.dt);
+        let pp = &c.pair_glued[e.pp as usize];
+        let Some((out, delta)) = extra_pair::<L>(pp, r, rs, dv, rw, h, c.dt) else {
+            continue;
+        };
         o.f[a - o.i0] += out.f;
         o.t[a - o.i0] -= out.c * ra;
         reaction -= out.f;
@@ -626,7 +642,6 @@ pub fn compute<L: Law>(
     let (extra, glued_start) = (&lists.extra, &lists.glued_start);
     assert!(glued_start.len() == nblocks + 1 && glued_start[nblocks] as usize <= extra.len());
     let ghp = SharedMut::new(&mut lists.extra_hist);
-    let shifts = &lists.shifts;
     let run_block = |b: usize, d: &mut Diag| {
         let (i0, i1) = (
             refs.block_start[b] as usize,
@@ -659,7 +674,7 @@ pub fn compute<L: Law>(
             }
         };
         small_block::<L>(&c, &refs, i0, i1, &mut o);
-        glued_pairs::<L>(&c, shifts, &mut o);
+        glued_pairs::<L>(&c, &mut o);
     };
     let (block_diags, _) = work.diags.split_at_mut(nblocks);
     if nblocks > 1 {
@@ -696,35 +711,20 @@ pub fn compute<L: Law>(
         let r = x[a] - xb - lists.shifts[e.code as usize];
         let ra = radius[a];
         let rs = ra + rb;
-        let r2 = r.length_squared();
         let h = if history {
             &mut lists.extra_hist[k]
         } else {
             &mut dummy
         };
-        if r2 >= rs * rs {
-            if history {
-                *h = DVec3::ZERO;
-            }
-            continue;
-        }
-        let dist = r2.sqrt();
-        let delta = rs - dist;
         let pp = if e.glued {
             &model.pair_glued[e.pp as usize]
         } else {
             &model.pair[e.pp as usize]
         };
-        let o = pair_force::<L>(
-            pp,
-            r,
-            dist,
-            delta,
-            v[a] - vb,
-            w[a] * ra + wb * rb,
-            h,
-            model.dt,
-        );
+        let (dv, rw) = (v[a] - vb, w[a] * ra + wb * rb);
+        let Some((o, delta)) = extra_pair::<L>(pp, r, rs, dv, rw, h, model.dt) else {
+            continue;
+        };
         f[a] += o.f;
         t[a] -= o.c * ra;
         if e.glued {
