@@ -488,11 +488,11 @@ fn glued_pairs<L: Law>(c: &Ctx, o: &mut BlockOut) {
         } else {
             &mut dummy
         };
-        // the operations of the serial pass with a glued partner (v = ω = 0), so that the
-        // bits are those of evaluating it there (a zero ω R term can turn −0 into +0)
-        let (dv, rw) = (c.v[a] - DVec3::ZERO, c.w[a] * ra + DVec3::ZERO * rg);
+        // ω R as the serial pass forms it with a glued partner (ω_g = 0), for the same bits:
+        // adding the zero ω_g R_g turns a −0 component into +0 (v − v_g = v exactly)
+        let rw = c.w[a] * ra + DVec3::ZERO * rg;
         let pp = &c.pair_glued[e.pp as usize];
-        let Some((out, delta)) = extra_pair::<L>(pp, r, rs, dv, rw, h, c.dt) else {
+        let Some((out, delta)) = extra_pair::<L>(pp, r, rs, c.v[a], rw, h, c.dt) else {
             continue;
         };
         o.f[a - o.i0] += out.f;
