@@ -116,6 +116,7 @@ pub fn run_system(sim: &mut Sim, s: System, diag: bool, fuse: bool) {
         }
     }
     sim.timers.add(s.name(), t0.elapsed());
+    sim.timers.add_passes(s.name());
 }
 
 /// One full step; with `fuse` the state is left mid-way into the next step (only

@@ -112,6 +112,7 @@ impl Sim {
         );
         sim.spring_force = ck.meta.spring_force;
         sim.sync_world();
+        sim.timers.reset();
         Ok(sim)
     }
 
@@ -198,6 +199,7 @@ impl Sim {
             }
         }
         sim.sync_world();
+        sim.timers.reset();
         Ok(sim)
     }
 

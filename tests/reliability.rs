@@ -424,6 +424,64 @@ fn a_checkpoint_without_advect_profile_starts_cleanly() {
     let _ = std::fs::remove_dir_all(a);
 }
 
+/// `bench` on two threads reports the thread timing of the parallel passes (LAMMPS-style
+/// min/avg/max): per section, each thread's busy time, whose per-pass maxima (the critical
+/// path) bound every thread's sum from above and the passes' wall time from below; on one
+/// thread there are no parallel passes and no table.
+#[test]
+fn bench_reports_thread_timing_on_two_threads() {
+    let a = tmp("threadtimes");
+    run_to_end(&a, &["--duration", "0.01"]);
+    let bench = |threads: &str, json: bool| {
+        let mut v = vec![
+            "bench",
+            "scenes/tests/resume.ron",
+            "--from",
+            a.to_str().unwrap(),
+            "--steps",
+            "100",
+            "--threads",
+            threads,
+        ];
+        if json {
+            v.push("--json");
+        }
+        let o = granlift(&v);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        o
+    };
+    let r: serde_json::Value = serde_json::from_slice(&bench("2", true).stdout).unwrap();
+    // resume.ron: 1500 particles in blocks of 512, so the contact and end-of-step passes run
+    // on the team every step
+    for section in ["contact", "integrate"] {
+        let t = &r["thread_times"][section];
+        assert!(t["passes"].as_u64().unwrap() >= 100, "{section}: {t}");
+        let busy: Vec<f64> = t["busy_s"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|b| b.as_f64().unwrap())
+            .collect();
+        assert_eq!(busy.len(), 2, "{section}: {t}");
+        let (crit, wall) = (
+            t["critical_s"].as_f64().unwrap(),
+            t["in_passes_s"].as_f64().unwrap(),
+        );
+        assert!(busy.iter().all(|&b| b > 0.0 && b <= crit), "{section}: {t}");
+        assert!(crit <= wall && wall <= r["wall_s"].as_f64().unwrap(), "{t}");
+    }
+    let text = String::from_utf8_lossy(&bench("2", false).stdout).to_string();
+    assert!(
+        text.contains("Thread timing (2 threads") && text.contains("parallel efficiency"),
+        "{text}"
+    );
+    let r: serde_json::Value = serde_json::from_slice(&bench("1", true).stdout).unwrap();
+    assert_eq!(r["thread_times"], serde_json::json!({}));
+    let text = String::from_utf8_lossy(&bench("1", false).stdout).to_string();
+    assert!(!text.contains("Thread timing"), "{text}");
+    let _ = std::fs::remove_dir_all(a);
+}
+
 /// `bench --ab-prefetch` times both prefetch settings in one process: both get counted steps
 /// (the first 40, rebuild and diagnostic steps left out), the speeds are finite, and the text
 /// report says it. Timings are not asserted (this is a measurement, not a timed test).

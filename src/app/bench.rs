@@ -17,7 +17,6 @@
 //! an A/A run (the same code in both settings) reads 0.985–1.006.
 
 use crate::output::checkpoint;
-use crate::output::timing::Timers;
 use crate::scene::Scene;
 use crate::sim::Sim;
 use serde::Serialize;
@@ -47,6 +46,9 @@ pub struct BenchResult {
     /// Whether the contact scan prefetched its partners (large scenes, see
     /// `systems::contact::prefetch`).
     pub prefetch: bool,
+    /// Per section with parallel passes (two or more threads): the passes' wall time, their
+    /// critical path (Σ of the slowest part per pass) and each thread's busy time [s].
+    pub thread_times: std::collections::BTreeMap<String, ThreadTimes>,
     /// The in-process comparison of `--ab-prefetch` (absent otherwise).
     pub ab_prefetch: Option<AbPrefetch>,
     #[serde(skip)]
@@ -63,6 +65,15 @@ pub struct AbPrefetch {
     pub on_steps: u64,
     /// Speed with the prefetch over speed without.
     pub on_over_off: f64,
+}
+
+/// The parallel passes of one section (see `output::timing::Timers::thread_table`).
+#[derive(Debug, Clone, Serialize)]
+pub struct ThreadTimes {
+    pub passes: u64,
+    pub in_passes_s: f64,
+    pub critical_s: f64,
+    pub busy_s: Vec<f64>,
 }
 
 /// Windows of the A/B comparison, in steps.
@@ -105,7 +116,7 @@ pub fn prepare(scene: &Scene, from: Option<&Path>, warmup_s: f64) -> Result<Sim,
 /// doc).
 pub fn bench(sim: &mut Sim, steps: u64, ab_prefetch: bool) -> BenchResult {
     let every = sim.scene.watchdog.every.max(1);
-    sim.timers = Timers::default();
+    sim.timers.reset();
     let r0 = sim.lists.rebuilds;
     let t_start = sim.time();
     let mut contacts = 0u64;
@@ -166,6 +177,20 @@ pub fn bench(sim: &mut Sim, steps: u64, ab_prefetch: bool) -> BenchResult {
         start_time_s: t_start,
         mean_ux_m_s: sim.state.v.iter().map(|v| v.x).sum::<f64>() / n.max(1) as f64,
         breakdown_s: sim.timers.pairs(wall).into_iter().collect(),
+        thread_times: crate::output::timing::SECTIONS
+            .iter()
+            .zip(&sim.timers.passes)
+            .filter(|(_, p)| p.passes > 0)
+            .map(|(name, p)| {
+                let t = ThreadTimes {
+                    passes: p.passes,
+                    in_passes_s: p.wall,
+                    critical_s: p.critical,
+                    busy_s: p.busy.clone(),
+                };
+                (name.to_string(), t)
+            })
+            .collect(),
         peak_rss_mb: peak_rss_mb(),
         prefetch: sim.lists.prefetch_on(n),
         ab_prefetch,

@@ -1,5 +1,6 @@
 //! Per-stage wall time, printed at the end of a run like LAMMPS' timing breakdown.
 
+use crate::systems::team::PassTimes;
 use std::time::Duration;
 
 /// Sections of the breakdown, in print order.
@@ -14,14 +15,15 @@ pub const SECTIONS: [&str; 8] = [
     "other",
 ];
 
-/// Accumulated wall time per section.
+/// Accumulated wall time per section, and the parallel passes' times per section.
 #[derive(Debug, Clone, Default)]
 pub struct Timers {
     pub secs: [f64; SECTIONS.len()],
+    pub passes: [PassTimes; SECTIONS.len()],
 }
 
 impl Timers {
-    fn index(name: &str) -> usize {
+    pub fn index(name: &str) -> usize {
         SECTIONS
             .iter()
             .position(|s| *s == name)
@@ -35,8 +37,79 @@ impl Timers {
     pub fn get(&self, name: &str) -> f64 {
         self.secs[Self::index(name)]
     }
+    /// Start afresh (pass times of this thread not yet taken are dropped too).
     pub fn reset(&mut self) {
-        self.secs = [0.0; SECTIONS.len()];
+        *self = Timers::default();
+        crate::systems::team::drain_times(&mut PassTimes::default());
+    }
+    /// Take the thread team's pass times since the last call into section `name`.
+    #[inline]
+    pub fn add_passes(&mut self, name: &str) {
+        crate::systems::team::drain_times(&mut self.passes[Self::index(name)]);
+    }
+    /// Threads of the widest parallel pass timed (0 when none ran on two or more).
+    pub fn pass_threads(&self) -> usize {
+        self.passes.iter().map(|p| p.busy.len()).max().unwrap_or(0)
+    }
+    /// The thread timing table, like LAMMPS' "Thread timing breakdown": per section with
+    /// parallel passes, the busy time of the threads in them (min, avg, max over threads),
+    /// `%varavg` = 100 (max − avg) / avg, the wall time inside the passes and the section's
+    /// time outside them (serial). Then, over the whole loop of `total` seconds: the serial
+    /// time, the load imbalance Σ (slowest part − mean part) and the pass overhead
+    /// (wake-up and join: pass wall − slowest part), each as a share of the wall time, and
+    /// the parallel efficiency Σ busy / (threads × wall). Empty without parallel passes.
+    pub fn thread_table(&self, total: f64) -> String {
+        let nt = self.pass_threads();
+        if nt < 2 {
+            return String::new();
+        }
+        let mut s = format!(
+            "Thread timing ({nt} threads; busy time of each thread in the parallel passes)\n\
+             Section    |  min time  |  avg time  |  max time  | %varavg | in passes  |   serial\n\
+             -----------+------------+------------+------------+---------+------------+-----------\n"
+        );
+        let (mut serial, mut busy, mut imbalance, mut overhead) = (0.0, 0.0, 0.0, 0.0);
+        for (k, name) in SECTIONS.iter().enumerate() {
+            let p = &self.passes[k];
+            let outside = (self.secs[k] - p.wall).max(0.0);
+            serial += outside;
+            if p.passes == 0 {
+                continue;
+            }
+            let mut b = p.busy.clone();
+            b.resize(nt, 0.0);
+            let (min, max) = b.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &x| {
+                (lo.min(x), hi.max(x))
+            });
+            let sum: f64 = b.iter().sum();
+            let avg = sum / nt as f64;
+            busy += sum;
+            imbalance += p.critical - avg;
+            overhead += p.wall - p.critical;
+            s += &format!(
+                "{:<10} | {:>10.3} | {:>10.3} | {:>10.3} | {:>7.1} | {:>10.3} | {:>9.3}\n",
+                name,
+                min,
+                avg,
+                max,
+                100.0 * (max - avg) / avg.max(1e-300),
+                p.wall,
+                outside
+            );
+        }
+        // loop time outside every section (bookkeeping) is serial too
+        let accounted: f64 = self.secs.iter().sum();
+        serial += (total - accounted).max(0.0);
+        let pct = |x: f64| 100.0 * x / total.max(1e-12);
+        s += &format!(
+            "of the wall time: serial {:.1} %, load imbalance {:.1} %, pass overhead {:.1} %; parallel efficiency {:.1} %; {} work items stolen\n",
+            pct(serial),
+            pct(imbalance),
+            pct(overhead),
+            pct(busy / nt as f64),
+            self.passes.iter().map(|p| p.stolen).sum::<u64>()
+        );
+        s
     }
     /// The breakdown table for a loop that took `total` seconds (time not in any section
     /// goes to "other").
@@ -60,7 +133,7 @@ impl Timers {
                 100.0 * t / total.max(1e-12)
             );
         }
-        s
+        s + &self.thread_table(total)
     }
     /// The breakdown as (section, seconds).
     pub fn pairs(&self, total: f64) -> Vec<(String, f64)> {

@@ -209,21 +209,21 @@ pub fn finish(
             SharedMut::new(t),
             SharedMut::new(&mut parts),
         );
-        team::run(&|tid, nt| {
-            // the blocks whose contacts this thread computed, and the large particles last
-            let r = team::share(tid, nt, nb);
-            let (a, b) = (small(r.start), small(r.end));
-            // SAFETY: the particles [a, b) of the thread's blocks are its alone; the
-            // slices end before the piece slices below are made.
-            unsafe { add_shares(ss, a, fp.slice(a, b), tp.slice(a, b)) };
-            let mut mine = first[r.start] as usize..first[r.end] as usize;
-            if tid + 1 == nt {
-                mine.end = first[nb + 1] as usize;
+        // items: the blocks (their particles' cross shares and pieces), then the large
+        // particles' pieces if there are any; a thread starts with the blocks whose
+        // contacts it computed
+        let large = (first[nb + 1] > first[nb]) as usize;
+        team::run_items(nb + large, &|blk| {
+            if blk < nb {
+                let (a, b) = (small(blk), small(blk + 1));
+                // SAFETY: the particles [a, b) of block blk are this item's alone; the
+                // slices end before the piece slices below are made.
+                unsafe { add_shares(ss, a, fp.slice(a, b), tp.slice(a, b)) };
             }
-            for k in mine {
+            for k in first[blk] as usize..first[blk + 1] as usize {
                 let (a, b) = (pieces[k].0 as usize, pieces[k].1 as usize);
                 // SAFETY: pieces are disjoint particle ranges within n, and piece k's
-                // partial sum is written by the one thread that does piece k.
+                // partial sum is written by the one item that holds piece k.
                 unsafe {
                     pp.slice(k, k + 1)[0] = piece(
                         a,

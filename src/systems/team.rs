@@ -15,6 +15,12 @@
 //! on `n`: every pass writes disjoint outputs per block or piece (fixed by the lists, not by
 //! `n`) and reduces them in a fixed order.
 //!
+//! Every pass on the team is timed (two clock reads per part, ~50 ns a pass): each part's
+//! busy time and the pass's wall time accumulate per driving thread until
+//! [`drain_times`] moves them into the caller's [`PassTimes`] (the schedule does it per
+//! system), for the thread timing table of `granlift bench` and `run` (like LAMMPS'
+//! `min/avg/max time` and `%varavg` columns).
+//!
 //! One team per driving thread (thread-local), as large as `rayon::current_num_threads()`
 //! there, so `--threads` (a rayon pool) sizes it and concurrent simulations in one process
 //! (sweep jobs, tests) each have their own. A pass started from inside a pass runs all its
@@ -22,7 +28,7 @@
 
 use std::cell::{Cell, RefCell, UnsafeCell};
 use std::ops::Range;
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
 use std::sync::{Arc, Condvar, Mutex};
 use std::time::{Duration, Instant};
 
@@ -42,6 +48,13 @@ struct Shared {
     wake: Condvar,
     quit: AtomicBool,
     panicked: AtomicBool,
+    /// Busy time of each worker's part in the last pass [ns] (index 0 unused: the driver
+    /// times its own part).
+    busy_ns: Vec<Padded<AtomicU64>>,
+    /// Per thread, the items of a [`run_items`] pass it has not started: `next | end << 32`.
+    queues: Vec<Padded<AtomicU64>>,
+    /// Items taken from another thread's queue in the last [`run_items`] pass.
+    stolen: AtomicU64,
 }
 
 // SAFETY: `job` is written only by the driving thread while every worker waits for the next
@@ -59,6 +72,71 @@ struct Team {
 thread_local! {
     static TEAM: RefCell<Option<Team>> = const { RefCell::new(None) };
     static IN_PASS: Cell<bool> = const { Cell::new(false) };
+    static TIMES: RefCell<PassTimes> = const { RefCell::new(PassTimes::new()) };
+}
+
+/// Time spent in the team's passes (only passes on two or more threads; a pass run inline
+/// is not counted).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct PassTimes {
+    /// Passes counted.
+    pub passes: u64,
+    /// Wall time from the start of each pass to the end of its last part [s].
+    pub wall: f64,
+    /// Σ over passes of the slowest part's busy time [s]: the wall time the passes would
+    /// take with no wake-up or join latency.
+    pub critical: f64,
+    /// Busy time of each thread's parts [s], by thread index.
+    pub busy: Vec<f64>,
+    /// Items of [`run_items`] passes done by a thread other than the one whose share they
+    /// were in.
+    pub stolen: u64,
+}
+
+impl PassTimes {
+    pub const fn new() -> PassTimes {
+        PassTimes {
+            passes: 0,
+            wall: 0.0,
+            critical: 0.0,
+            busy: Vec::new(),
+            stolen: 0,
+        }
+    }
+
+    /// Add `o` to these times.
+    pub fn add(&mut self, o: &PassTimes) {
+        self.passes += o.passes;
+        self.wall += o.wall;
+        self.critical += o.critical;
+        self.stolen += o.stolen;
+        if self.busy.len() < o.busy.len() {
+            self.busy.resize(o.busy.len(), 0.0);
+        }
+        for (a, b) in self.busy.iter_mut().zip(&o.busy) {
+            *a += b;
+        }
+    }
+
+    fn clear(&mut self) {
+        self.passes = 0;
+        self.wall = 0.0;
+        self.critical = 0.0;
+        self.stolen = 0;
+        self.busy.iter_mut().for_each(|b| *b = 0.0);
+    }
+}
+
+/// Add the pass times this thread's passes accumulated since the last call to `into`, and
+/// start counting afresh (no allocation once `into` has as many threads).
+pub fn drain_times(into: &mut PassTimes) {
+    TIMES.with(|t| {
+        let mut t = t.borrow_mut();
+        if t.passes > 0 {
+            into.add(&t);
+            t.clear();
+        }
+    });
 }
 
 /// Threads a pass started here runs on.
@@ -76,14 +154,89 @@ pub fn run(f: &(dyn Fn(usize, usize) + Sync)) {
         }
         return;
     }
+    with_team(n, |team| team.run(f));
+}
+
+/// The team of `n` threads of this driving thread (made, or remade for another `n`, here).
+fn with_team(n: usize, f: impl FnOnce(&Team)) {
     TEAM.with(|cell| {
         let mut slot = cell.borrow_mut();
         if slot.as_ref().is_none_or(|t| t.s.n != n) {
             *slot = None; // joins the old workers first
             *slot = Some(Team::new(n));
         }
-        slot.as_ref().expect("team just made").run(f);
+        f(slot.as_ref().expect("team just made"));
     });
+}
+
+/// Run `f(k)` once for every item `k` in `0..items` on the team, each item on one thread.
+///
+/// Thread `tid` starts with the contiguous share [`share`]`(tid, n, items)` and does it
+/// from the front; a thread that has finished its own share takes the remaining items of
+/// the others one at a time from the back of theirs (work stealing, like OpenMP's
+/// `schedule(static)` with stealing). So with cores of equal speed every thread does the
+/// items of a static split, pass after pass (its cache keeps them), and when one core runs
+/// slow for a while (on a shared VM a vCPU can lose 20–30 % for seconds) the other takes
+/// over the tail of its share instead of waiting for it. Which thread does an item never
+/// changes a result as long as items write disjoint outputs.
+pub fn run_items(items: usize, f: &(dyn Fn(usize) + Sync)) {
+    let n = threads();
+    if n == 1 || items <= 1 || IN_PASS.with(|p| p.get()) {
+        for k in 0..items {
+            f(k);
+        }
+        return;
+    }
+    assert!(items < u32::MAX as usize, "too many items for one pass");
+    with_team(n, |team| {
+        let s = &*team.s;
+        for (tid, q) in s.queues.iter().enumerate() {
+            let r = share(tid, n, items);
+            // published to the workers by the epoch increment of `run` (SeqCst)
+            q.0.store(pack(r.start, r.end), Ordering::Relaxed);
+        }
+        s.stolen.store(0, Ordering::Relaxed);
+        team.run(&|tid, n| {
+            while let Some(k) = take(&s.queues[tid].0, true) {
+                f(k);
+            }
+            for d in 1..n {
+                let q = &s.queues[(tid + d) % n].0;
+                while let Some(k) = take(q, false) {
+                    s.stolen.fetch_add(1, Ordering::Relaxed);
+                    f(k);
+                }
+            }
+        });
+        let stolen = s.stolen.load(Ordering::Relaxed);
+        TIMES.with(|t| t.borrow_mut().stolen += stolen);
+    });
+}
+
+#[inline]
+fn pack(next: usize, end: usize) -> u64 {
+    next as u64 | (end as u64) << 32
+}
+
+/// Take the first (`front`) or the last item left in a queue, if any.
+#[inline]
+fn take(q: &AtomicU64, front: bool) -> Option<usize> {
+    let mut cur = q.load(Ordering::Acquire);
+    loop {
+        let (next, end) = ((cur & 0xffff_ffff) as usize, (cur >> 32) as usize);
+        if next >= end {
+            return None;
+        }
+        let (new, k) = if front {
+            (pack(next + 1, end), next)
+        } else {
+            (pack(next, end - 1), end - 1)
+        };
+        match q.compare_exchange_weak(cur, new, Ordering::AcqRel, Ordering::Acquire) {
+            Ok(_) => return Some(k),
+            Err(now) => cur = now,
+        }
+    }
 }
 
 /// The contiguous share of `items` that thread `tid` of `n` takes.
@@ -103,6 +256,9 @@ impl Team {
             wake: Condvar::new(),
             quit: AtomicBool::new(false),
             panicked: AtomicBool::new(false),
+            busy_ns: (0..n).map(|_| Padded(AtomicU64::new(0))).collect(),
+            queues: (0..n).map(|_| Padded(AtomicU64::new(0))).collect(),
+            stolen: AtomicU64::new(0),
         });
         let workers = (1..n)
             .map(|tid| {
@@ -131,6 +287,7 @@ impl Team {
         unsafe { *s.job.get() = Some(job) };
         s.done.store(0, Ordering::Relaxed);
         s.panicked.store(false, Ordering::Relaxed);
+        let t_pass = Instant::now();
         s.epoch.fetch_add(1, Ordering::SeqCst);
         {
             let _g = s.sleep.lock().unwrap_or_else(|e| e.into_inner());
@@ -152,11 +309,31 @@ impl Team {
         }
         IN_PASS.with(|p| p.set(true));
         let join = Join(s);
+        let t_own = Instant::now();
         f(0, s.n);
+        let own = t_own.elapsed().as_secs_f64();
         drop(join);
+        let wall = t_pass.elapsed().as_secs_f64();
         if s.panicked.swap(false, Ordering::Relaxed) {
             panic!("a worker thread of the step panicked (its message is above)");
         }
+        TIMES.with(|t| {
+            let mut t = t.borrow_mut();
+            if t.busy.len() < s.n {
+                t.busy.resize(s.n, 0.0);
+            }
+            t.passes += 1;
+            t.wall += wall;
+            t.busy[0] += own;
+            let mut slowest = own;
+            for tid in 1..s.n {
+                // written before the worker's Release on `done`, which `Join` acquired
+                let b = s.busy_ns[tid].0.load(Ordering::Relaxed) as f64 * 1e-9;
+                t.busy[tid] += b;
+                slowest = slowest.max(b);
+            }
+            t.critical += slowest;
+        });
     }
 }
 
@@ -195,7 +372,11 @@ fn worker(s: &Shared, tid: usize) {
         // SAFETY: the epoch changed, so `job` holds this pass's closure, alive until we
         // report done (see `Team::run`).
         let job = unsafe { &*(*s.job.get()).expect("a pass without a job") };
+        let t_part = Instant::now();
         let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| job(tid, s.n)));
+        s.busy_ns[tid]
+            .0
+            .store(t_part.elapsed().as_nanos() as u64, Ordering::Relaxed);
         if r.is_err() {
             s.panicked.store(true, Ordering::Relaxed);
         }
@@ -312,6 +493,78 @@ mod tests {
                 count.fetch_add(1, Ordering::Relaxed);
             });
             assert_eq!(count.load(Ordering::Relaxed), 2);
+        });
+    }
+
+    #[test]
+    fn every_item_runs_once_and_a_slow_thread_loses_its_tail() {
+        for n in [1, 2, 3] {
+            pool(n).install(|| {
+                for items in [0, 1, 2, 5, 64] {
+                    let hits: Vec<AtomicU64> = (0..items).map(|_| AtomicU64::new(0)).collect();
+                    for _ in 0..50 {
+                        run_items(items, &|k| {
+                            hits[k].fetch_add(1, Ordering::Relaxed);
+                        });
+                    }
+                    assert!(hits.iter().all(|h| h.load(Ordering::Relaxed) == 50));
+                }
+            });
+        }
+        // thread 0 is slow on its own share: thread 1 takes items of it
+        pool(2).install(|| {
+            let mut t = PassTimes::default();
+            drain_times(&mut t);
+            let by: Vec<AtomicU64> = (0..16).map(|_| AtomicU64::new(9)).collect();
+            run_items(16, &|k| {
+                let on_worker = std::thread::current()
+                    .name()
+                    .is_some_and(|s| s.starts_with("granlift-team-"));
+                by[k].store(on_worker as u64, Ordering::Relaxed);
+                if !on_worker {
+                    // 160 ms for thread 0's own share: the worker wakes long before
+                    std::thread::sleep(Duration::from_millis(20));
+                }
+            });
+            drain_times(&mut t);
+            let did = |k: usize| by[k].load(Ordering::Relaxed);
+            assert!((0..16).all(|k| did(k) <= 1), "an item did not run");
+            let worker_took = (0..8).filter(|&k| did(k) == 1).count();
+            let driver_took = (8..16).filter(|&k| did(k) == 0).count();
+            assert!(worker_took > 0, "the idle thread stole nothing");
+            assert_eq!(t.stolen as usize, worker_took + driver_took);
+        });
+    }
+
+    #[test]
+    fn pass_times_count_each_part_and_bound_the_wall() {
+        pool(2).install(|| {
+            let mut sink = PassTimes::default();
+            drain_times(&mut sink);
+            for _ in 0..5 {
+                run(&|tid, _| {
+                    // thread 1 works about 4 ms, thread 0 about 1 ms
+                    std::thread::sleep(Duration::from_millis(if tid == 1 { 4 } else { 1 }));
+                });
+            }
+            let mut t = PassTimes::default();
+            drain_times(&mut t);
+            assert_eq!(t.passes, 5);
+            assert_eq!(t.busy.len(), 2);
+            // sleeps last at least as long as asked; the slower part sets the critical path
+            assert!(t.busy[0] >= 5e-3 && t.busy[1] >= 20e-3, "{t:?}");
+            assert!(t.critical >= t.busy[1] && t.critical <= t.wall, "{t:?}");
+            // drained: nothing left to take
+            let mut again = PassTimes::default();
+            drain_times(&mut again);
+            assert_eq!(again, PassTimes::default());
+        });
+        // one thread: passes run inline and are not counted
+        pool(1).install(|| {
+            run(&|_, _| {});
+            let mut t = PassTimes::default();
+            drain_times(&mut t);
+            assert_eq!(t.passes, 0);
         });
     }
 

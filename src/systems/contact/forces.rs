@@ -679,13 +679,10 @@ pub fn compute<L: Law>(
     let (block_diags, _) = work.diags.split_at_mut(nblocks);
     if nblocks > 1 {
         let dp = SharedMut::new(block_diags);
-        team::run(&|tid, n| {
-            let r = team::share(tid, n, nblocks);
-            // SAFETY: the shares of the threads are disjoint block ranges within `nblocks`.
-            let ds = unsafe { dp.slice(r.start, r.end) };
-            for (b, d) in r.zip(ds.iter_mut()) {
-                run_block(b, d);
-            }
+        team::run_items(nblocks, &|b| {
+            // SAFETY: each block runs once per pass, and block b alone writes diag b.
+            let d = unsafe { &mut dp.slice(b, b + 1)[0] };
+            run_block(b, d);
         });
     } else {
         for (b, d) in block_diags.iter_mut().enumerate() {
