@@ -168,6 +168,28 @@ pub fn build_extra(
     n_glued_small
 }
 
+/// Estimated cost of a glued pair in the block balance, in units of a list entry of the
+/// branch-free scan: every pair is a scalar distance test and a history reset ([`GLUED_WORK`]);
+/// a touching one runs the contact law alone rather than in a batch of eight
+/// ([`GLUED_CONTACT_WORK`] more). Fitted on chute25's two blocks (one thread, 3000 steps
+/// from a developed flow, each block timed): without the glued pairs in the balance the
+/// bottom block, which holds all of them, took 3.4 % longer than the top one; with 2 and
+/// 16 the top one 2.6 % longer; with 1 and 9 they agree within 0.5 %.
+pub const GLUED_WORK: u32 = 1;
+pub const GLUED_CONTACT_WORK: u32 = 9;
+
+/// Add the estimated work of the small particles' glued pairs `glued` (those of
+/// [`build_extra`]) to `work`, indexed by particle slot, for the block balance.
+pub fn add_glued_work(glued: &[ExtraPair], st: &State, model: &Model, work: &mut [u32]) {
+    for e in glued {
+        let (a, g) = (e.a as usize, e.b as usize);
+        let (r, _) = min_image(st.x_ref[a], st.glued.x[g], model.lx, model.lz);
+        let rs = st.radius[a] + st.glued.radius[g];
+        let touching = r.length_squared() < rs * rs;
+        work[a] += GLUED_WORK + GLUED_CONTACT_WORK * touching as u32;
+    }
+}
+
 /// Where each force block's glued pairs start among the first pairs of `extra` (those of
 /// small particles with glued spheres, ordered by particle), blocks + 1 entries.
 pub fn glued_by_block(extra: &[ExtraPair], block_start: &[u32], out: &mut Vec<u32>) {

@@ -376,6 +376,9 @@ impl Lists {
                 .sort(&st.x_ref[..ns], &mut self.perm, &mut self.counts);
             debug_assert!(self.perm.iter().enumerate().all(|(k, &p)| k == p as usize));
         }
+        // the glued pairs first: their work counts in the block balance
+        let n_glued = build_extra(&mut self.extra, &self.grid, st, model, self.skin);
+        let glued = &self.extra[..n_glued];
         self.ss.build(
             &self.grid,
             &st.x_ref[..ns],
@@ -385,8 +388,8 @@ impl Lists {
             model.lz,
             self.block,
             self.history,
+            &|work| large::add_glued_work(glued, st, model, work),
         );
-        let n_glued = build_extra(&mut self.extra, &self.grid, st, model, self.skin);
         large::glued_by_block(
             &self.extra[..n_glued],
             &self.ss.block_start,

@@ -178,7 +178,7 @@ fn rows(g: &Geo, i0: usize, part: &mut RowPart, start: &mut [u32], work: &mut [u
 /// Extra cost of a contact over the list entry it also is (a row's work is its entries +
 /// CONTACT_WORK × its contacts), for placing the block boundaries: the kernel and the force
 /// sums against the branch-free scan; with it chute25's two blocks take equal time.
-const CONTACT_WORK: u32 = 8;
+pub const CONTACT_WORK: u32 = 8;
 
 /// Boundaries of `nblocks` blocks of consecutive rows with about equal total `work`
 /// (block k starts at the first row whose preceding work reaches k/nblocks of the total).
@@ -242,6 +242,9 @@ impl SsList {
     }
 
     /// Build from the sorted small particles `x` (wrapped, storage order = cell order).
+    /// `extra_work` adds to each row's estimated work (entries + [`CONTACT_WORK`] ×
+    /// contacts) that of the row's pairs outside this list which its block evaluates too
+    /// (the glued ones), before the block boundaries are placed.
     ///
     /// The rows are found in parallel (thread `t` of the step's team takes a contiguous range
     /// of rows into its own buffer, then the buffers are concatenated in row order), so the
@@ -257,6 +260,7 @@ impl SsList {
         lz: f64,
         block: usize,
         history: bool,
+        extra_work: &dyn Fn(&mut [u32]),
     ) {
         let n = x.len();
         let nt = super::rows_threads(n);
@@ -298,6 +302,8 @@ impl SsList {
             }
         };
         super::run_rows(nt, &find);
+        // work of the rows' pairs outside this list that their block evaluates (glued)
+        extra_work(&mut self.cross_start[..n]);
         balanced_bounds(
             &self.cross_start[..n],
             n.div_ceil(block.max(1)),
@@ -428,10 +434,31 @@ mod tests {
             let mut l = SsList::default();
             // twice: the second build reuses the buffers of the first
             for _ in 0..2 {
-                l.build(g, x, r, 0.002, 0.1, 0.1, 2048, true);
+                l.build(g, x, r, 0.002, 0.1, 0.1, 2048, true, &|_| {});
             }
             l
         })
+    }
+
+    /// Work added by the hook (the glued pairs of the first rows) counts in the block
+    /// balance: the first block gets fewer rows, by the added work; every row keeps its
+    /// entries (only their in-block/cross order follows the new boundaries).
+    #[test]
+    fn extra_work_moves_the_block_boundaries() {
+        let (g, x, r) = bed();
+        let plain = build(1, &g, &x, &r);
+        let mut heavy = SsList::default();
+        // the first 200 rows each carry 40 units more
+        heavy.build(&g, &x, &r, 0.002, 0.1, 0.1, 2048, true, &|w| {
+            w[..200].iter_mut().for_each(|v| *v += 40)
+        });
+        assert!(heavy.start == plain.start && heavy.nbr.len() == plain.nbr.len());
+        assert_eq!(heavy.n_blocks(), plain.n_blocks());
+        let (b0, h0) = (plain.block_start[1], heavy.block_start[1]);
+        assert!(h0 < b0, "first boundary {h0} not before {b0}");
+        // 200 × 40 = 8000 units are moved among the blocks; a row is ~5.9 entries + 8 × 1.2
+        // contacts ≈ 16 units here, so the first block loses a few hundred rows, no more
+        assert!(b0 - h0 > 50 && b0 - h0 < 600, "{b0} -> {h0}");
     }
 
     /// Every pair closer than R_i + R_j + skin (nearest periodic image) is listed exactly once
