@@ -3,9 +3,11 @@
 //!   to zero, and the total momentum stays constant over many steps.
 //! - Periodic images: a pair straddling the x or z boundary gets the same force and torques
 //!   as the same pair shifted inside the box.
-//! - The rough base: every overlapping (particle, glued sphere) pair, found here by brute
-//!   force over all pairs and images, is a glued contact of the force pass (whose glued pairs
-//!   are evaluated block by block), and the particles' forces balance the base's reaction.
+//! - The rough base: every overlapping (particle, glued sphere) pair and every particle
+//!   overlapping the plate, found here by brute force over all pairs and images, is a glued
+//!   or wall contact of the force pass (whose glued and most wall pairs are evaluated block
+//!   by block; those of particles touching a large sphere in the serial pass), and the
+//!   particles' forces balance the base's and the plate's reactions.
 //!
 //! Tolerances are rounding: forces are summed from O(100) terms of similar size, so the sum
 //! is zero to ~1e-13 of Σ|F|; positions near the boundary carry 1 ulp of the box length
@@ -37,9 +39,9 @@ fn gas_scene(parts: &[P9], large: bool) -> String {
 }
 
 /// Particles (species "bed") placed among the glued spheres of a rough base, no gravity,
-/// force blocks of 64 particles.
-fn base_scene(parts: &[P9]) -> String {
-    let ps: String = parts
+/// force blocks of 64 particles; with `big`, a 12 mm sphere resting on the plate among them.
+fn base_scene(parts: &[P9], big: bool) -> String {
+    let mut ps: String = parts
         .iter()
         .map(|p| {
             format!(
@@ -48,9 +50,13 @@ fn base_scene(parts: &[P9]) -> String {
             )
         })
         .collect();
+    if big {
+        ps += "Particle(species: \"big\", position: (0.015, 0.0059, 0.015)),";
+    }
     format!(
         "Scene(name: \"base\", seed: 3, domain: Domain(lx: 0.03, lz: 0.03), gravity: Gravity(g: 0.0, theta_deg: 0.0),
-         species: [Species(name: \"bed\", diameter: 0.005, density: 2500.0), Species(name: \"base\", diameter: 0.01, density: 2500.0)],
+         species: [Species(name: \"bed\", diameter: 0.005, density: 2500.0), Species(name: \"base\", diameter: 0.01, density: 2500.0),
+                   Species(name: \"big\", diameter: 0.012, density: 2500.0)],
          contact: {TABLE1}, particles: [{ps}], base: RoughBase(species: \"base\", coverage: 0.45),
          time: Time(dt: 1e-6, duration: 1.0), neighbour: Neighbour(skin: 0.002, block: 64))"
     )
@@ -68,7 +74,7 @@ fn momentum(s: &granlift::sim::Sim) -> (DVec3, f64) {
 }
 
 prop_compose! {
-    fn near_base()(x in 0.0..0.03f64, y in 0.004..0.014f64, z in 0.0..0.03f64,
+    fn near_base()(x in 0.0..0.03f64, y in 0.002..0.014f64, z in 0.0..0.03f64,
                    vx in -1.0..1.0f64, vy in -1.0..1.0f64, vz in -1.0..1.0f64,
                    w in -200.0..200.0f64)
                   -> P9 {
@@ -140,11 +146,11 @@ proptest! {
     }
 
     #[test]
-    fn every_glued_overlap_is_a_contact_and_the_base_balances_the_particles(
-        parts in proptest::collection::vec(near_base(), 100..220),
+    fn every_glued_or_plate_overlap_is_a_contact_and_the_base_balances_the_particles(
+        parts in proptest::collection::vec(near_base(), 100..220), big in any::<bool>(),
     ) {
         use granlift::systems::contact::forces::PartnerKind;
-        let s = sim(&base_scene(&parts));
+        let s = sim(&base_scene(&parts, big));
         // the force pass at the start ran with diagnostics: its glued contacts
         let mut found: Vec<(u32, u32)> = s
             .forces
@@ -156,7 +162,7 @@ proptest! {
         // brute force over every particle, glued sphere and periodic image
         let (st, l) = (&s.state, 0.03);
         let mut want = vec![];
-        for a in 0..st.n_small {
+        for a in 0..st.n() {
             for g in 0..st.glued.len() {
                 let rs = st.radius[a] + st.glued.radius[g];
                 let d = st.x[a] - st.glued.x[g];
@@ -172,6 +178,20 @@ proptest! {
         }
         want.sort_unstable();
         prop_assert!(!want.is_empty() && s.lists.ss.n_blocks() > 1);
+        prop_assert_eq!(found, want);
+        // the plate (y = 0): every particle closer than its radius, once
+        let mut found: Vec<u32> = s
+            .forces
+            .records()
+            .filter(|r| r.kind == PartnerKind::Wall)
+            .map(|r| st.id[r.a as usize])
+            .collect();
+        found.sort_unstable();
+        let mut want: Vec<u32> = (0..st.n())
+            .filter(|&a| st.x[a].y > 0.0 && st.x[a].y < st.radius[a])
+            .map(|a| st.id[a])
+            .collect();
+        want.sort_unstable();
         prop_assert_eq!(found, want);
         // no gravity: the particles' forces (shares gathered) balance the base and the plate
         let mut sum = s.forces.glued_reaction;

@@ -5,7 +5,7 @@
 
 use super::cell_grid::CellGrid;
 use super::pair_list::shift_code;
-use crate::scene::resolve::Model;
+use crate::scene::resolve::{Model, WallSpec};
 use crate::state::State;
 use glam::DVec3;
 
@@ -168,36 +168,62 @@ pub fn build_extra(
     n_glued_small
 }
 
-/// Estimated cost of a glued pair in the block balance, in units of a list entry of the
-/// branch-free scan: every pair is a scalar distance test and a history reset ([`GLUED_WORK`]);
-/// a touching one runs the contact law alone rather than in a batch of eight
-/// ([`GLUED_CONTACT_WORK`] more). Fitted on chute25's two blocks (one thread, 3000 steps
-/// from a developed flow, each block timed): without the glued pairs in the balance the
-/// bottom block, which holds all of them, took 3.4 % longer than the top one; with 2 and
-/// 16 the top one 2.6 % longer; with 1 and 9 they agree within 0.5 %.
-pub const GLUED_WORK: u32 = 1;
-pub const GLUED_CONTACT_WORK: u32 = 9;
+/// Estimated cost of a glued or wall pair in the block balance, in units of a list entry of
+/// the branch-free scan: every pair is a scalar distance test and a history reset
+/// ([`EXTRA_WORK`]); a touching one runs the contact law alone rather than in a batch of
+/// eight ([`EXTRA_CONTACT_WORK`] more). Fitted on chute25's two blocks with the glued pairs
+/// (one thread, 3000 steps from a developed flow, each block timed): without them in the
+/// balance the bottom block, which holds all of them, took 3.4 % longer than the top one;
+/// with 2 and 16 the top one 2.6 % longer; with 1 and 9 they agree within 0.5 %. The plate's
+/// pairs (no square root) are counted alike.
+pub const EXTRA_WORK: u32 = 1;
+pub const EXTRA_CONTACT_WORK: u32 = 9;
 
 /// Add the estimated work of the small particles' glued pairs `glued` (those of
-/// [`build_extra`]) to `work`, indexed by particle slot, for the block balance.
-pub fn add_glued_work(glued: &[ExtraPair], st: &State, model: &Model, work: &mut [u32]) {
+/// [`build_extra`]) and of the wall pairs `walls` that their blocks evaluate to `work`,
+/// indexed by particle slot, for the block balance.
+pub fn add_block_work(
+    glued: &[ExtraPair],
+    walls: &[WallPair],
+    st: &State,
+    model: &Model,
+    work: &mut [u32],
+) {
     for e in glued {
         let (a, g) = (e.a as usize, e.b as usize);
         let (r, _) = min_image(st.x_ref[a], st.glued.x[g], model.lx, model.lz);
         let rs = st.radius[a] + st.glued.radius[g];
         let touching = r.length_squared() < rs * rs;
-        work[a] += GLUED_WORK + GLUED_CONTACT_WORK * touching as u32;
+        work[a] += EXTRA_WORK + EXTRA_CONTACT_WORK * touching as u32;
+    }
+    for p in walls {
+        let a = p.a as usize;
+        let touching = wall_distance(&model.walls[p.wall as usize], st.x_ref[a].y) < st.radius[a];
+        work[a] += EXTRA_WORK + EXTRA_CONTACT_WORK * touching as u32;
     }
 }
 
-/// Where each force block's glued pairs start among the first pairs of `extra` (those of
-/// small particles with glued spheres, ordered by particle), blocks + 1 entries.
-pub fn glued_by_block(extra: &[ExtraPair], block_start: &[u32], out: &mut Vec<u32>) {
+/// Distance of a particle centre at height `y` from `wall`, positive on the particles' side.
+#[inline]
+pub fn wall_distance(wall: &WallSpec, y: f64) -> f64 {
+    let h = y - wall.y;
+    if wall.up { h } else { -h }
+}
+
+/// Where each force block's pairs start in `pairs` (ordered by particle slot `slot_of`),
+/// blocks + 1 entries: for the glued pairs of the small particles and the wall pairs the
+/// blocks evaluate.
+pub fn by_block<T>(
+    pairs: &[T],
+    slot_of: impl Fn(&T) -> u32,
+    block_start: &[u32],
+    out: &mut Vec<u32>,
+) {
     out.clear();
     out.extend(
         block_start
             .iter()
-            .map(|&s| extra.partition_point(|e| e.a < s) as u32),
+            .map(|&s| pairs.partition_point(|e| slot_of(e) < s) as u32),
     );
 }
 
@@ -208,13 +234,25 @@ pub struct WallPair {
     pub wall: u32,
 }
 
-/// Sphere–wall candidates: particles on the wall's side closer than R + skin.
-pub fn build_walls(out: &mut Vec<WallPair>, st: &State, model: &Model, skin: f64) {
+/// Sphere–wall candidates: particles on the wall's side closer than R + skin. First those
+/// the force blocks evaluate (small particles without a pair with a large sphere), ordered by
+/// (particle, wall), then the others in (wall, particle) order for the serial pass; returns
+/// the count of the first. Either way a particle's walls come by wall index, after its
+/// glued pairs and before its cross shares (the blocks) or after its large-sphere pairs
+/// (the serial pass), so its sum has the order of the serial pass for every particle.
+/// `large_partner` is workspace.
+pub fn build_walls(
+    out: &mut Vec<WallPair>,
+    st: &State,
+    model: &Model,
+    skin: f64,
+    extra: &[ExtraPair],
+    large_partner: &mut Vec<bool>,
+) -> usize {
     out.clear();
     for (k, w) in model.walls.iter().enumerate() {
         for a in 0..st.n() {
-            let h = st.x_ref[a].y - w.y;
-            let h = if w.up { h } else { -h };
+            let h = wall_distance(w, st.x_ref[a].y);
             if h > 0.0 && h < st.radius[a] + skin {
                 out.push(WallPair {
                     a: a as u32,
@@ -223,6 +261,21 @@ pub fn build_walls(out: &mut Vec<WallPair>, st: &State, model: &Model, skin: f64
             }
         }
     }
+    let ns = st.n_small;
+    large_partner.clear();
+    large_partner.resize(ns, false);
+    for e in extra.iter().filter(|e| !e.glued && (e.b as usize) < ns) {
+        large_partner[e.b as usize] = true;
+    }
+    let in_block = |p: &WallPair| (p.a as usize) < ns && !large_partner[p.a as usize];
+    out.sort_unstable_by_key(|p| {
+        if in_block(p) {
+            (0, p.a, p.wall)
+        } else {
+            (1, p.wall, p.a)
+        }
+    });
+    out.partition_point(in_block)
 }
 
 #[cfg(test)]
@@ -240,10 +293,11 @@ mod tests {
         };
         let extra: Vec<_> = [0, 0, 2, 3, 6, 6, 9].into_iter().map(pair).collect();
         let mut out = vec![];
-        glued_by_block(&extra, &[0, 3, 7, 10], &mut out);
+        let slot = |e: &ExtraPair| e.a;
+        by_block(&extra, slot, &[0, 3, 7, 10], &mut out);
         assert_eq!(out, vec![0, 3, 6, 7]);
         // a block without glued pairs gets an empty range
-        glued_by_block(&extra, &[0, 1, 2, 10], &mut out);
+        by_block(&extra, slot, &[0, 1, 2, 10], &mut out);
         assert_eq!(out, vec![0, 2, 2, 7]);
     }
 }

@@ -136,8 +136,15 @@ pub struct Lists {
     /// Per force block (blocks + 1): where its particles' glued pairs start in `extra`; the
     /// last is where the large spheres' pairs start.
     pub glued_start: Vec<u32>,
+    /// Particle–wall candidates: first those the force blocks evaluate, by particle, then
+    /// the serial pass's ([`build_walls`]).
     pub walls: Vec<WallPair>,
     pub wall_hist: Vec<DVec3>,
+    /// Per force block (blocks + 1): where its particles' wall pairs start in `walls`; the
+    /// last is where the serial pass's start.
+    pub wall_start: Vec<u32>,
+    /// Per small slot: whether it has a pair with a large sphere (workspace of the build).
+    large_partner: Vec<bool>,
     /// Image shift vectors by code.
     pub shifts: [DVec3; 9],
     pub skin: f64,
@@ -376,9 +383,18 @@ impl Lists {
                 .sort(&st.x_ref[..ns], &mut self.perm, &mut self.counts);
             debug_assert!(self.perm.iter().enumerate().all(|(k, &p)| k == p as usize));
         }
-        // the glued pairs first: their work counts in the block balance
+        // the glued and wall pairs first: their work counts in the block balance
         let n_glued = build_extra(&mut self.extra, &self.grid, st, model, self.skin);
+        let n_wall_blocks = build_walls(
+            &mut self.walls,
+            st,
+            model,
+            self.skin,
+            &self.extra,
+            &mut self.large_partner,
+        );
         let glued = &self.extra[..n_glued];
+        let walls = &self.walls[..n_wall_blocks];
         self.ss.build(
             &self.grid,
             &st.x_ref[..ns],
@@ -388,15 +404,13 @@ impl Lists {
             model.lz,
             self.block,
             self.history,
-            &|work| large::add_glued_work(glued, st, model, work),
+            &|work| large::add_block_work(glued, walls, st, model, work),
         );
-        large::glued_by_block(
-            &self.extra[..n_glued],
-            &self.ss.block_start,
-            &mut self.glued_start,
-        );
+        let bounds = &self.ss.block_start;
+        large::by_block(glued, |e| e.a, bounds, &mut self.glued_start);
+        large::by_block(walls, |p| p.a, bounds, &mut self.wall_start);
         debug_assert_eq!(self.glued_start.last(), Some(&(n_glued as u32)));
-        build_walls(&mut self.walls, st, model, self.skin);
+        debug_assert_eq!(self.wall_start.last(), Some(&(n_wall_blocks as u32)));
         self.extra_hist.clear();
         self.wall_hist.clear();
         if self.history {

@@ -7,8 +7,11 @@
 //!    whose partner lies in another block records the partner's share ([`CrossShare`]) in
 //!    the block's buffer, in list order;
 //! 2. each block's pairs of its particles with glued spheres, in its task right after its
-//!    sphere pairs (by particle, then glued sphere);
-//! 3. pairs of large particles, then walls (serial, list order);
+//!    sphere pairs (by particle, then glued sphere), then those with walls (by particle,
+//!    then wall) of its particles that have no pair with a large sphere;
+//! 3. pairs of large particles, then the remaining walls (serial, list order): a particle
+//!    with a large-sphere pair gets its walls after that pair, as every particle did when
+//!    all walls were serial, so the order per particle is the same for all;
 //! 4. (after the tether) the recorded shares, block by block in list order, each added by
 //!    the thread that owns its particle in [`crate::systems::integrate::finish`].
 //!
@@ -20,9 +23,10 @@ use super::params::PairParams;
 use super::prefetch;
 use super::traits::{Law, Tangential};
 use crate::scene::resolve::Model;
+use crate::scene::resolve::WallSpec;
 use crate::state::State;
 use crate::systems::broadphase::Lists;
-use crate::systems::broadphase::large::ExtraPair;
+use crate::systems::broadphase::large::{ExtraPair, WallPair, wall_distance};
 use crate::systems::broadphase::pair_list::{CrossShare, J_MASK};
 use crate::systems::team::{self, SharedMut};
 use glam::DVec3;
@@ -59,6 +63,8 @@ pub struct Diag {
     /// Force of the block's particles on the glued spheres, every evaluation (not only
     /// diagnostic ones) [N].
     pub glued_reaction: DVec3,
+    /// Force of the block's particles on each wall, every evaluation [N].
+    pub wall_reaction: Vec<DVec3>,
 }
 
 impl Diag {
@@ -125,6 +131,9 @@ struct Ctx<'a> {
     glued_x: &'a [DVec3],
     glued_radius: &'a [f64],
     pair_glued: &'a [PairParams],
+    walls: &'a [WallSpec],
+    /// Particle–wall parameters by the particle's species.
+    wall_params: &'a [PairParams],
     species: &'a [u8],
     pair: &'a [PairParams],
     ns: usize,
@@ -264,6 +273,9 @@ struct BlockOut<'a> {
     /// The block's pairs with glued spheres (by particle) and their histories.
     glued: &'a [ExtraPair],
     glued_hist: &'a mut [DVec3],
+    /// The block's wall pairs (by particle) and their histories.
+    walls: &'a [WallPair],
+    wall_hist: &'a mut [DVec3],
     diag: &'a mut Diag,
 }
 
@@ -512,6 +524,72 @@ fn glued_pairs<L: Law>(c: &Ctx, o: &mut BlockOut) {
     o.diag.glued_reaction = reaction;
 }
 
+/// One particle–wall pair: particle `a` (radius `ra`, at height `y`, velocity `v`, ω R
+/// `rw`) against `wall`, or `None` (history reset) when it does not touch. Returns the pair
+/// output, the overlap and the branch vector (wall contact point to the centre).
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn wall_pair<L: Law>(
+    pp: &PairParams,
+    wall: &WallSpec,
+    y: f64,
+    ra: f64,
+    v: DVec3,
+    rw: DVec3,
+    h: &mut DVec3,
+    dt: f64,
+) -> Option<(PairOut, f64, DVec3)> {
+    let dist = wall_distance(wall, y);
+    if dist >= ra || dist <= 0.0 {
+        *h = DVec3::ZERO;
+        return None;
+    }
+    let r = DVec3::new(0.0, y - wall.y, 0.0);
+    let delta = ra - dist;
+    Some((pair_force::<L>(pp, r, dist, delta, v, rw, h, dt), delta, r))
+}
+
+/// The wall pairs of the block's particles, after their glued pairs.
+fn block_walls<L: Law>(c: &Ctx, o: &mut BlockOut) {
+    let history = <L::T as Tangential>::HISTORY;
+    let mut dummy = DVec3::ZERO;
+    o.diag
+        .wall_reaction
+        .iter_mut()
+        .for_each(|r| *r = DVec3::ZERO);
+    for (k, wp) in o.walls.iter().enumerate() {
+        let a = wp.a as usize;
+        debug_assert!(a >= o.i0 && a - o.i0 < o.f.len());
+        let sp = c.species[a] as usize;
+        let ra = c.sp_radius[sp];
+        let h = if history {
+            &mut o.wall_hist[k]
+        } else {
+            &mut dummy
+        };
+        let wall = &c.walls[wp.wall as usize];
+        let pp = &c.wall_params[sp];
+        let Some((out, delta, r)) =
+            wall_pair::<L>(pp, wall, c.x[a].y, ra, c.v[a], c.w[a] * ra, h, c.dt)
+        else {
+            continue;
+        };
+        o.f[a - o.i0] += out.f;
+        o.t[a - o.i0] -= out.c * ra;
+        o.diag.wall_reaction[wp.wall as usize] -= out.f;
+        if c.diag {
+            o.diag.note(
+                wp.a,
+                wp.wall,
+                PartnerKind::Wall,
+                delta / (2.0 * ra),
+                out.f,
+                r,
+            );
+        }
+    }
+}
+
 /// The block loop compiled for AVX-512.
 ///
 /// # Safety
@@ -592,6 +670,12 @@ pub fn compute<L: Law>(
         }
     }
     work.diag_valid = diag;
+    let nw = model.walls.len();
+    for d in work.diags.iter_mut() {
+        if d.wall_reaction.len() != nw {
+            d.wall_reaction.resize(nw, DVec3::ZERO);
+        }
+    }
     let State {
         x,
         v,
@@ -618,6 +702,8 @@ pub fn compute<L: Law>(
         glued_x: &glued.x,
         glued_radius: &glued.radius,
         pair_glued: &model.pair_glued,
+        walls: &model.walls,
+        wall_params: &model.wall_params,
         pair: &model.pair,
         ns: model.ns(),
         shifts: &lists.shifts,
@@ -642,6 +728,10 @@ pub fn compute<L: Law>(
     let (extra, glued_start) = (&lists.extra, &lists.glued_start);
     assert!(glued_start.len() == nblocks + 1 && glued_start[nblocks] as usize <= extra.len());
     let ghp = SharedMut::new(&mut lists.extra_hist);
+    let wall_start = &lists.wall_start;
+    assert!(wall_start.len() == nblocks + 1 && wall_start[nblocks] as usize <= lists.walls.len());
+    let walls = &lists.walls;
+    let whp = SharedMut::new(&mut lists.wall_hist);
     let run_block = |b: usize, d: &mut Diag| {
         let (i0, i1) = (
             refs.block_start[b] as usize,
@@ -649,9 +739,10 @@ pub fn compute<L: Law>(
         );
         let (p0, p1) = (refs.start[i0] as usize, refs.start[i1] as usize);
         let (g0, g1) = (glued_start[b] as usize, glued_start[b + 1] as usize);
+        let (w0, w1) = (wall_start[b] as usize, wall_start[b + 1] as usize);
         // SAFETY: blocks own disjoint slot ranges [i0, i1), pair ranges [p0, p1) (rows are
-        // contiguous and ordered by slot), glued pair ranges [g0, g1) (ordered by slot) and
-        // their share buffer b.
+        // contiguous and ordered by slot), glued and wall pair ranges [g0, g1), [w0, w1)
+        // (ordered by slot) and their share buffer b.
         let mut o = unsafe {
             BlockOut {
                 i0,
@@ -670,11 +761,18 @@ pub fn compute<L: Law>(
                 } else {
                     ghp.slice(0, 0)
                 },
+                walls: &walls[w0..w1],
+                wall_hist: if history {
+                    whp.slice(w0, w1)
+                } else {
+                    whp.slice(0, 0)
+                },
                 diag: d,
             }
         };
         small_block::<L>(&c, &refs, i0, i1, &mut o);
         glued_pairs::<L>(&c, &mut o);
+        block_walls::<L>(&c, &mut o);
     };
     let (block_diags, _) = work.diags.split_at_mut(nblocks);
     if nblocks > 1 {
@@ -740,40 +838,36 @@ pub fn compute<L: Law>(
         }
     }
     work.glued_reaction = glued_reaction;
+    // the blocks' wall reactions in block order, then the serial pass's
     work.wall_reaction.clear();
     work.wall_reaction.resize(model.walls.len(), DVec3::ZERO);
-    for (k, wp) in lists.walls.iter().enumerate() {
+    for bd in &work.diags[..nblocks] {
+        for (r, b) in work.wall_reaction.iter_mut().zip(&bd.wall_reaction) {
+            *r += *b;
+        }
+    }
+    let d = &mut work.diags[nblocks];
+    let n_block_walls = lists.wall_start[nblocks] as usize;
+    for (k, wp) in lists.walls.iter().enumerate().skip(n_block_walls) {
         let a = wp.a as usize;
-        let wall = model.walls[wp.wall as usize];
-        let hgt = x[a].y - wall.y;
-        let dist = if wall.up { hgt } else { -hgt };
+        let wall = &model.walls[wp.wall as usize];
         let ra = radius[a];
         let h = if history {
             &mut lists.wall_hist[k]
         } else {
             &mut dummy
         };
-        if dist >= ra || dist <= 0.0 {
-            if history {
-                *h = DVec3::ZERO;
-            }
-            continue;
-        }
-        let r = DVec3::new(0.0, hgt, 0.0);
         let pp = &model.wall_params[species[a] as usize];
-        let o = pair_force::<L>(pp, r, dist, ra - dist, v[a], w[a] * ra, h, model.dt);
+        let Some((o, delta, r)) =
+            wall_pair::<L>(pp, wall, x[a].y, ra, v[a], w[a] * ra, h, model.dt)
+        else {
+            continue;
+        };
         f[a] += o.f;
         t[a] -= o.c * ra;
         work.wall_reaction[wp.wall as usize] -= o.f;
         if diag {
-            d.note(
-                wp.a,
-                wp.wall,
-                PartnerKind::Wall,
-                (ra - dist) / (2.0 * ra),
-                o.f,
-                r,
-            );
+            d.note(wp.a, wp.wall, PartnerKind::Wall, delta / (2.0 * ra), o.f, r);
         }
     }
 }
