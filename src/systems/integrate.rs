@@ -209,18 +209,16 @@ pub fn finish(
             SharedMut::new(t),
             SharedMut::new(&mut parts),
         );
-        // items: the blocks (their particles' cross shares and pieces), then the large
-        // particles' pieces if there are any; a thread starts with the blocks whose
-        // contacts it computed
-        let large = (first[nb + 1] > first[nb]) as usize;
-        team::run_items(nb + large, &|blk| {
-            if blk < nb {
-                let (a, b) = (small(blk), small(blk + 1));
-                // SAFETY: the particles [a, b) of block blk are this item's alone; the
-                // slices end before the piece slices below are made.
-                unsafe { add_shares(ss, a, fp.slice(a, b), tp.slice(a, b)) };
-            }
-            for k in first[blk] as usize..first[blk + 1] as usize {
+        // items: the blocks (their particles' cross shares and pieces), the last one with
+        // the large particles' pieces too; as many items as the contact pass had, so a
+        // thread starts with the blocks whose contacts it computed
+        team::run_items(nb, &|blk| {
+            let (a, b) = (small(blk), small(blk + 1));
+            // SAFETY: the particles [a, b) of block blk are this item's alone; the slices
+            // end before the piece slices below are made.
+            unsafe { add_shares(ss, a, fp.slice(a, b), tp.slice(a, b)) };
+            let end = if blk + 1 == nb { nb + 1 } else { blk + 1 };
+            for k in first[blk] as usize..first[end] as usize {
                 let (a, b) = (pieces[k].0 as usize, pieces[k].1 as usize);
                 // SAFETY: pieces are disjoint particle ranges within n, and piece k's
                 // partial sum is written by the one item that holds piece k.

@@ -51,8 +51,10 @@ pub struct ContactRecord {
     pub r: DVec3,
 }
 
-/// Diagnostics of one block (or of the serial pass).
+/// Diagnostics of one block (or of the serial pass), alone on its cache lines: the blocks'
+/// `Diag`s lie side by side and are written by different threads.
 #[derive(Debug, Clone, Default)]
+#[repr(align(128))]
 pub struct Diag {
     pub contacts: u64,
     /// Largest δ / min(d_a, d_b).
@@ -549,10 +551,16 @@ fn wall_pair<L: Law>(
     Some((pair_force::<L>(pp, r, dist, delta, v, rw, h, dt), delta, r))
 }
 
+/// Walls whose reaction a block sums in locals (registers or its own stack) rather than in
+/// its `Diag`'s heap buffer, which may share a cache line with another block's.
+const LOCAL_WALLS: usize = 4;
+
 /// The wall pairs of the block's particles, after their glued pairs.
 fn block_walls<L: Law>(c: &Ctx, o: &mut BlockOut) {
     let history = <L::T as Tangential>::HISTORY;
     let mut dummy = DVec3::ZERO;
+    // per wall: Σ −F over the block's pairs in list order, from +0 (either store)
+    let mut local = [DVec3::ZERO; LOCAL_WALLS];
     o.diag
         .wall_reaction
         .iter_mut()
@@ -576,7 +584,10 @@ fn block_walls<L: Law>(c: &Ctx, o: &mut BlockOut) {
         };
         o.f[a - o.i0] += out.f;
         o.t[a - o.i0] -= out.c * ra;
-        o.diag.wall_reaction[wp.wall as usize] -= out.f;
+        match local.get_mut(wp.wall as usize) {
+            Some(r) => *r -= out.f,
+            None => o.diag.wall_reaction[wp.wall as usize] -= out.f,
+        }
         if c.diag {
             o.diag.note(
                 wp.a,
@@ -587,6 +598,9 @@ fn block_walls<L: Law>(c: &Ctx, o: &mut BlockOut) {
                 r,
             );
         }
+    }
+    for (r, l) in o.diag.wall_reaction.iter_mut().zip(local) {
+        *r = l;
     }
 }
 
