@@ -470,6 +470,17 @@ fn bench_reports_thread_timing_on_two_threads() {
         assert!(busy.iter().all(|&b| b > 0.0 && b <= crit), "{section}: {t}");
         assert!(crit <= wall && wall <= r["wall_s"].as_f64().unwrap(), "{t}");
     }
+    // the summary's shares are fractions of the wall time; the passes cover most of it
+    let t = &r["thread_summary"];
+    assert_eq!(t["threads"], 2, "{t}");
+    let share = |k: &str| t[k].as_f64().unwrap();
+    for k in ["serial", "imbalance", "overhead", "efficiency"] {
+        assert!((0.0..=1.0).contains(&share(k)), "{k}: {t}");
+    }
+    assert!(
+        share("serial") + share("imbalance") + share("overhead") < 1.0,
+        "{t}"
+    );
     let text = String::from_utf8_lossy(&bench("2", false).stdout).to_string();
     assert!(
         text.contains("Thread timing (2 threads") && text.contains("parallel efficiency"),
@@ -477,6 +488,7 @@ fn bench_reports_thread_timing_on_two_threads() {
     );
     let r: serde_json::Value = serde_json::from_slice(&bench("1", true).stdout).unwrap();
     assert_eq!(r["thread_times"], serde_json::json!({}));
+    assert!(r["thread_summary"].is_null());
     let text = String::from_utf8_lossy(&bench("1", false).stdout).to_string();
     assert!(!text.contains("Thread timing"), "{text}");
     let _ = std::fs::remove_dir_all(a);

@@ -49,6 +49,9 @@ pub struct BenchResult {
     /// Per section with parallel passes (two or more threads): the passes' wall time, their
     /// critical path (Σ of the slowest part per pass) and each thread's busy time [s].
     pub thread_times: std::collections::BTreeMap<String, ThreadTimes>,
+    /// Serial share, load imbalance, pass overhead and parallel efficiency of the timed
+    /// steps (fractions of the wall time), when two or more threads ran (absent otherwise).
+    pub thread_summary: Option<crate::output::timing::ThreadSummary>,
     /// The in-process comparison of `--ab-prefetch` (absent otherwise).
     pub ab_prefetch: Option<AbPrefetch>,
     #[serde(skip)]
@@ -191,6 +194,7 @@ pub fn bench(sim: &mut Sim, steps: u64, ab_prefetch: bool) -> BenchResult {
                 (name.to_string(), t)
             })
             .collect(),
+        thread_summary: (sim.timers.pass_threads() >= 2).then(|| sim.timers.thread_summary(wall)),
         peak_rss_mb: peak_rss_mb(),
         prefetch: sim.lists.prefetch_on(n),
         ab_prefetch,

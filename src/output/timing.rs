@@ -15,6 +15,24 @@ pub const SECTIONS: [&str; 8] = [
     "other",
 ];
 
+/// Shares of a loop's wall time (fractions, 0–1) from the thread timing: see
+/// [`Timers::thread_table`].
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct ThreadSummary {
+    /// Threads of the widest parallel pass.
+    pub threads: usize,
+    /// Time outside the parallel passes.
+    pub serial: f64,
+    /// Σ over passes of the slowest part's busy time − the mean part's.
+    pub imbalance: f64,
+    /// Σ over passes of pass wall time − slowest part (wake-up and join).
+    pub overhead: f64,
+    /// Σ busy / (threads × wall).
+    pub efficiency: f64,
+    /// Work items taken from another thread's share.
+    pub stolen: u64,
+}
+
 /// Accumulated wall time per section, and the parallel passes' times per section.
 #[derive(Debug, Clone, Default)]
 pub struct Timers {
@@ -68,11 +86,8 @@ impl Timers {
              Section    |  min time  |  avg time  |  max time  | %varavg | in passes  |   serial\n\
              -----------+------------+------------+------------+---------+------------+-----------\n"
         );
-        let (mut serial, mut busy, mut imbalance, mut overhead) = (0.0, 0.0, 0.0, 0.0);
         for (k, name) in SECTIONS.iter().enumerate() {
             let p = &self.passes[k];
-            let outside = (self.secs[k] - p.wall).max(0.0);
-            serial += outside;
             if p.passes == 0 {
                 continue;
             }
@@ -81,11 +96,7 @@ impl Timers {
             let (min, max) = b.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &x| {
                 (lo.min(x), hi.max(x))
             });
-            let sum: f64 = b.iter().sum();
-            let avg = sum / nt as f64;
-            busy += sum;
-            imbalance += p.critical - avg;
-            overhead += p.wall - p.critical;
+            let avg = b.iter().sum::<f64>() / nt as f64;
             s += &format!(
                 "{:<10} | {:>10.3} | {:>10.3} | {:>10.3} | {:>7.1} | {:>10.3} | {:>9.3}\n",
                 name,
@@ -94,22 +105,46 @@ impl Timers {
                 max,
                 100.0 * (max - avg) / avg.max(1e-300),
                 p.wall,
-                outside
+                (self.secs[k] - p.wall).max(0.0)
             );
+        }
+        let t = self.thread_summary(total);
+        s += &format!(
+            "of the wall time: serial {:.1} %, load imbalance {:.1} %, pass overhead {:.1} %; parallel efficiency {:.1} %; {} work items stolen\n",
+            100.0 * t.serial,
+            100.0 * t.imbalance,
+            100.0 * t.overhead,
+            100.0 * t.efficiency,
+            t.stolen
+        );
+        s
+    }
+
+    /// The last line of [`Self::thread_table`] as numbers, for a loop of `total` seconds.
+    pub fn thread_summary(&self, total: f64) -> ThreadSummary {
+        let nt = self.pass_threads().max(1);
+        let (mut serial, mut busy, mut imbalance, mut overhead) = (0.0, 0.0, 0.0, 0.0);
+        for (k, p) in self.passes.iter().enumerate() {
+            serial += (self.secs[k] - p.wall).max(0.0);
+            let sum: f64 = p.busy.iter().sum();
+            busy += sum;
+            if p.passes > 0 {
+                imbalance += p.critical - sum / nt as f64;
+                overhead += p.wall - p.critical;
+            }
         }
         // loop time outside every section (bookkeeping) is serial too
         let accounted: f64 = self.secs.iter().sum();
         serial += (total - accounted).max(0.0);
-        let pct = |x: f64| 100.0 * x / total.max(1e-12);
-        s += &format!(
-            "of the wall time: serial {:.1} %, load imbalance {:.1} %, pass overhead {:.1} %; parallel efficiency {:.1} %; {} work items stolen\n",
-            pct(serial),
-            pct(imbalance),
-            pct(overhead),
-            pct(busy / nt as f64),
-            self.passes.iter().map(|p| p.stolen).sum::<u64>()
-        );
-        s
+        let frac = |x: f64| x / total.max(1e-12);
+        ThreadSummary {
+            threads: nt,
+            serial: frac(serial),
+            imbalance: frac(imbalance),
+            overhead: frac(overhead),
+            efficiency: frac(busy / nt as f64),
+            stolen: self.passes.iter().map(|p| p.stolen).sum(),
+        }
     }
     /// The breakdown table for a loop that took `total` seconds (time not in any section
     /// goes to "other").
