@@ -41,7 +41,7 @@ pub struct Timers {
 }
 
 impl Timers {
-    pub fn index(name: &str) -> usize {
+    fn index(name: &str) -> usize {
         SECTIONS
             .iter()
             .position(|s| *s == name)

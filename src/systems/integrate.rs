@@ -209,19 +209,26 @@ pub fn finish(
             SharedMut::new(t),
             SharedMut::new(&mut parts),
         );
-        // items: the blocks (their particles' cross shares and pieces), the last one with
-        // the large particles' pieces too; as many items as the contact pass had, so a
-        // thread starts with the blocks whose contacts it computed
-        team::run_items(nb, &|blk| {
-            let (a, b) = (small(blk), small(blk + 1));
-            // SAFETY: the particles [a, b) of block blk are this item's alone; the slices
-            // end before the piece slices below are made.
+        // a static split, not `team::run_items`: the cross shares are added per thread
+        // range; per block, every source block's share buffer would be scanned once for each
+        // block its partners span (wide along the cell curve), which made this pass 1.7×
+        // slower at 1M on two threads
+        team::run(&|tid, nt| {
+            // the blocks whose contacts this thread computed (without stealing in the
+            // contact pass), and the large particles last
+            let r = team::share(tid, nt, nb);
+            let (a, b) = (small(r.start), small(r.end));
+            // SAFETY: the particles [a, b) of the thread's blocks are its alone; the
+            // slices end before the piece slices below are made.
             unsafe { add_shares(ss, a, fp.slice(a, b), tp.slice(a, b)) };
-            let end = if blk + 1 == nb { nb + 1 } else { blk + 1 };
-            for k in first[blk] as usize..first[end] as usize {
+            let mut mine = first[r.start] as usize..first[r.end] as usize;
+            if tid + 1 == nt {
+                mine.end = first[nb + 1] as usize;
+            }
+            for k in mine {
                 let (a, b) = (pieces[k].0 as usize, pieces[k].1 as usize);
                 // SAFETY: pieces are disjoint particle ranges within n, and piece k's
-                // partial sum is written by the one item that holds piece k.
+                // partial sum is written by the one thread that does piece k.
                 unsafe {
                     pp.slice(k, k + 1)[0] = piece(
                         a,

@@ -178,7 +178,7 @@ fn rows(g: &Geo, i0: usize, part: &mut RowPart, start: &mut [u32], work: &mut [u
 /// Extra cost of a contact over the list entry it also is (a row's work is its entries +
 /// CONTACT_WORK × its contacts), for placing the block boundaries: the kernel and the force
 /// sums against the branch-free scan; with it chute25's two blocks take equal time.
-pub const CONTACT_WORK: u32 = 8;
+const CONTACT_WORK: u32 = 8;
 
 /// Boundaries of `nblocks` blocks of consecutive rows with about equal total `work`
 /// (block k starts at the first row whose preceding work reaches k/nblocks of the total).
@@ -242,9 +242,9 @@ impl SsList {
     }
 
     /// Build from the sorted small particles `x` (wrapped, storage order = cell order).
-    /// `extra_work` adds to each row's estimated work (entries + [`CONTACT_WORK`] ×
+    /// `extra_work` adds to each row's estimated work (entries + `CONTACT_WORK` ×
     /// contacts) that of the row's pairs outside this list which its block evaluates too
-    /// (the glued ones), before the block boundaries are placed.
+    /// (glued and wall pairs), before the block boundaries are placed.
     ///
     /// The rows are found in parallel (thread `t` of the step's team takes a contiguous range
     /// of rows into its own buffer, then the buffers are concatenated in row order), so the
@@ -302,7 +302,7 @@ impl SsList {
             }
         };
         super::run_rows(nt, &find);
-        // work of the rows' pairs outside this list that their block evaluates (glued)
+        // work of the rows' pairs outside this list that their block evaluates (glued, walls)
         extra_work(&mut self.cross_start[..n]);
         balanced_bounds(
             &self.cross_start[..n],
