@@ -6,7 +6,11 @@
 //! are built, each new pair looks its history up in the short row of its owner's id.
 //! Partner keys: mobile and glued spheres use their particle ids, walls `WALL_KEY - k`.
 
+use crate::systems::team::{self, SharedMut};
 use glam::DVec3;
+
+/// Stashed entries below which [`HistoryStash::finish`] runs on one thread.
+const PARALLEL_ENTRIES: usize = 8192;
 
 /// Partner key of wall `k`.
 pub const WALL_KEY: u32 = u32::MAX;
@@ -25,6 +29,8 @@ pub struct HistoryStash {
     start: Vec<u32>,
     partner: Vec<u32>,
     xi: Vec<DVec3>,
+    /// Per thread and owner id: entries counted, then the next place (workspace).
+    counts: Vec<u32>,
 }
 
 impl HistoryStash {
@@ -52,27 +58,72 @@ impl HistoryStash {
 
     /// Index the stash by owner id (ids below `n_ids`). Entries keep their push order
     /// within an owner, so lookups are deterministic.
+    ///
+    /// A counting sort on the step's team: thread t counts the owners of its share of the
+    /// entries (in push order), the places of each owner's entries are laid out owner by
+    /// owner and within an owner share by share, and each thread moves its entries there.
+    /// The result is the same for any thread count.
     pub fn finish(&mut self, n_ids: usize) {
+        let total = self.raw.len();
+        let nt = if total >= PARALLEL_ENTRIES {
+            team::threads()
+        } else {
+            1
+        };
         self.start.clear();
         self.start.resize(n_ids + 1, 0);
-        for &(o, _, _) in &self.raw {
-            self.start[o as usize + 1] += 1;
+        self.counts.clear();
+        self.counts.resize(nt * n_ids, 0);
+        let raw = &self.raw;
+        let cp = SharedMut::new(&mut self.counts);
+        let run = |f: &(dyn Fn(usize, usize) + Sync)| {
+            if nt > 1 {
+                team::run(f);
+            } else {
+                f(0, 1);
+            }
+        };
+        run(&|tid, m| {
+            // SAFETY: thread tid alone uses counts row tid.
+            let c = unsafe { cp.slice(tid * n_ids, (tid + 1) * n_ids) };
+            for &(o, _, _) in &raw[team::share(tid, m, total)] {
+                c[o as usize] += 1;
+            }
+        });
+        // places: owner by owner, and within an owner thread by thread
+        let mut next = 0u32;
+        for o in 0..n_ids {
+            self.start[o] = next;
+            for t in 0..nt {
+                let k = &mut self.counts[t * n_ids + o];
+                let c = *k;
+                *k = next;
+                next += c;
+            }
         }
-        for k in 0..n_ids {
-            self.start[k + 1] += self.start[k];
-        }
-        let total = self.raw.len();
+        self.start[n_ids] = next;
         self.partner.clear();
         self.partner.resize(total, 0);
         self.xi.clear();
         self.xi.resize(total, DVec3::ZERO);
-        let mut fill: Vec<u32> = self.start[..n_ids].to_vec();
-        for &(o, p, x) in &self.raw {
-            let k = fill[o as usize] as usize;
-            fill[o as usize] += 1;
-            self.partner[k] = p;
-            self.xi[k] = x;
-        }
+        let (cp, pp, xp) = (
+            SharedMut::new(&mut self.counts),
+            SharedMut::new(&mut self.partner),
+            SharedMut::new(&mut self.xi),
+        );
+        run(&|tid, m| {
+            // SAFETY: counts row tid is thread tid's; the places it hands out are disjoint
+            // from every other thread's (laid out above), one entry each.
+            let c = unsafe { cp.slice(tid * n_ids, (tid + 1) * n_ids) };
+            for &(o, p, x) in &raw[team::share(tid, m, total)] {
+                let k = c[o as usize] as usize;
+                c[o as usize] += 1;
+                unsafe {
+                    pp.slice(k, k + 1)[0] = p;
+                    xp.slice(k, k + 1)[0] = x;
+                }
+            }
+        });
     }
 
     /// ξ of `owner` relative to `partner`, zero if none was stashed.
@@ -122,5 +173,47 @@ mod tests {
         assert_eq!(s.get(3, WALL_KEY), DVec3::X);
         assert_eq!(s.get(7, WALL_KEY), DVec3::ZERO);
         assert_eq!(s.get(9, 1), DVec3::ZERO);
+    }
+
+    /// The parallel counting sort: the same index on 1, 2 and 3 threads as a plain stable
+    /// sort by owner, for a stash large enough to run on the team (owners repeat, and one
+    /// owner has the same partner twice: the first pushed is found).
+    #[test]
+    fn the_index_is_a_stable_sort_by_owner_for_any_thread_count() {
+        let n_ids = 5000u32;
+        let mut raw = vec![];
+        let mut r = 12345u64;
+        for k in 0..(3 * PARALLEL_ENTRIES as u32) {
+            r = r
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let o = ((r >> 33) % n_ids as u64) as u32;
+            raw.push((o, k, DVec3::new(k as f64, -(o as f64), 0.5)));
+        }
+        raw.push((7, 3, DVec3::X));
+        raw.push((7, 3, DVec3::Y));
+        let mut want = raw.clone();
+        want.sort_by_key(|e| e.0);
+        for threads in 1..=3 {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            let s = pool.install(|| {
+                let mut s = HistoryStash::default();
+                s.extend(&raw);
+                s.finish(n_ids as usize);
+                s
+            });
+            let got: Vec<(u32, u32, DVec3)> = (0..n_ids as usize)
+                .flat_map(|o| {
+                    let s = &s;
+                    (s.start[o] as usize..s.start[o + 1] as usize)
+                        .map(move |k| (o as u32, s.partner[k], s.xi[k]))
+                })
+                .collect();
+            assert_eq!(got, want, "{threads} threads");
+            assert_eq!(s.get(7, 3), DVec3::X);
+        }
     }
 }

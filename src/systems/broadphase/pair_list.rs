@@ -149,26 +149,39 @@ fn rows(g: &Geo, i0: usize, part: &mut RowPart, start: &mut [u32], work: &mut [u
             start[i - i0] = a as u32;
             let xi = x[i];
             let ri = radius[i];
+            // room for every candidate of the row, so each candidate is written to the next
+            // free place and the length advances only for a neighbour (no branch to
+            // mispredict on the one candidate in seven that is one)
+            let candidates =
+                (cell_end - i - 1) + hood.iter().map(|&(a, b, _, _)| b - a).sum::<usize>();
+            part.nbr.reserve(candidates);
+            let base = part.nbr.as_mut_ptr();
+            let mut len = a;
             let mut touching = 0u32;
-            let mut take = |j: usize, code: u32, shift: DVec3, nbr: &mut Vec<u32>| {
-                // SAFETY: j comes from a cell range, within 0..n
-                let (xj, rj) = unsafe { (*x.get_unchecked(j), *radius.get_unchecked(j)) };
-                let r2 = (xi - xj - shift).length_squared();
-                let (c, t) = (ri + rj + g.skin, ri + rj);
-                if r2 < c * c {
-                    nbr.push(j as u32 | (code << 28));
-                    touching += (r2 < t * t) as u32;
+            let mut take = |j: usize, code: u32, shift: DVec3| {
+                // SAFETY: j comes from a cell range, within 0..n; len < a + candidates ≤
+                // capacity, as at most one place is taken per candidate.
+                unsafe {
+                    let (xj, rj) = (*x.get_unchecked(j), *radius.get_unchecked(j));
+                    let r2 = (xi - xj - shift).length_squared();
+                    let (c, t) = (ri + rj + g.skin, ri + rj);
+                    base.add(len).write(j as u32 | (code << 28));
+                    let near = r2 < c * c;
+                    len += near as usize;
+                    touching += (near & (r2 < t * t)) as u32;
                 }
             };
             for j in (i + 1)..cell_end {
-                take(j, NO_SHIFT, DVec3::ZERO, &mut part.nbr);
+                take(j, NO_SHIFT, DVec3::ZERO);
             }
             for &(a, b, code, shift) in &hood {
                 for j in a..b {
-                    take(j, code, shift, &mut part.nbr);
+                    take(j, code, shift);
                 }
             }
-            work[i - i0] = (part.nbr.len() - a) as u32 + CONTACT_WORK * touching;
+            // SAFETY: places [a, len) were written above, within the capacity reserved.
+            unsafe { part.nbr.set_len(len) };
+            work[i - i0] = (len - a) as u32 + CONTACT_WORK * touching;
             i += 1;
         }
     }
