@@ -32,10 +32,13 @@ if [ "${LAMMPS:-0}" = 1 ]; then
     mkdir -p "$WORK"
     "$BIN" export-lammps scenes/chute25.ron "$STATE" "$WORK/chute25.data"
 fi
+# the same Verlet skin in both codes: the scene's (LAMMPS_SKIN=... overrides LAMMPS' alone)
+SKIN=$(sed -n 's/.*Neighbour(skin: *\([0-9.eE+-]*\).*/\1/p' scenes/scaling/chute_16k.ron | head -1)
+LSKIN=${LAMMPS_SKIN:-$SKIN}
 # LAMMPS atom-steps/s of the chute25 state replicated $1 x 1 x $1 on $2 ranks, $3 steps
 lm() {
     local rep=$1 np=$2 steps=$3 log="log.scaling"
-    local run=(lmp -in ../chute25.in -var data chute25.data -var steps "$steps" -var warm 50 -var rx "$rep" -var rz "$rep" -log "$log" -screen none)
+    local run=(lmp -in ../chute25.in -var data chute25.data -var steps "$steps" -var warm 50 -var skin "$LSKIN" -var rx "$rep" -var rz "$rep" -log "$log" -screen none)
     if [ "$np" = 1 ]; then
         (cd "$WORK" && "${run[@]}")
     else

@@ -29,14 +29,19 @@ if [ ! -e "$STATE" ] || { [ -d "$STATE" ] && [ ! -e "$STATE/checkpoint.bin" ]; }
 fi
 "$BIN" export-lammps scenes/chute25.ron "$STATE" "$WORK/chute25.data"
 N=16000
+# the same Verlet skin in both codes: the scene's (LAMMPS_SKIN=... overrides LAMMPS' alone, to
+# see LAMMPS at another skin)
+SKIN=$(sed -n 's/.*Neighbour(skin: *\([0-9.eE+-]*\).*/\1/p' scenes/chute25.ron | head -1)
+LSKIN=${LAMMPS_SKIN:-$SKIN}
+echo "skin: granlift $SKIN m, LAMMPS $LSKIN m"
 echo "machine: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs), $(nproc) cores; $STEPS steps from $STATE"
 gl() { "$BIN" bench scenes/chute25.ron --from "$STATE" --steps "$STEPS" --threads "$1" --json 2>/dev/null | python3 -c 'import json,sys; print(json.load(sys.stdin)["particle_steps_per_s"])'; }
 lm() {
     local np=$1 log="$WORK/log.$1"
     if [ "$np" = 1 ]; then
-        (cd "$WORK" && lmp -in ../chute25.in -var data chute25.data -var steps "$STEPS" -log "log.$np" -screen none)
+        (cd "$WORK" && lmp -in ../chute25.in -var data chute25.data -var steps "$STEPS" -var skin "$LSKIN" -log "log.$np" -screen none)
     else
-        (cd "$WORK" && mpirun --allow-run-as-root --oversubscribe -np "$np" lmp -in ../chute25.in -var data chute25.data -var steps "$STEPS" -log "log.$np" -screen none)
+        (cd "$WORK" && mpirun --allow-run-as-root --oversubscribe -np "$np" lmp -in ../chute25.in -var data chute25.data -var steps "$STEPS" -var skin "$LSKIN" -log "log.$np" -screen none)
     fi
     # Loop time of T on P procs for S steps with A atoms
     python3 - "$log" "$N" <<'PY'
