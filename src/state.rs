@@ -141,12 +141,40 @@ impl State {
 
     /// Apply a permutation to the small particles: new slot `k` takes old slot `perm[k]`.
     /// `scratch` is reused between calls.
+    ///
+    /// Each array is gathered into the scratch buffer (the small particles on the step's
+    /// thread team when there are many, the large ones copied), which then takes the array's
+    /// place: the old array becomes the next one's scratch, so nothing is copied back.
     pub fn permute_small(&mut self, perm: &[u32], scratch: &mut PermuteScratch) {
         debug_assert_eq!(perm.len(), self.n_small);
-        fn apply<T: Copy>(v: &mut [T], perm: &[u32], tmp: &mut Vec<T>) {
+        fn apply<T: Copy + Send + Sync>(v: &mut Vec<T>, perm: &[u32], tmp: &mut Vec<T>) {
+            use crate::systems::team::{self, SharedMut};
+            let (ns, n) = (perm.len(), v.len());
+            assert!(ns <= n);
             tmp.clear();
-            tmp.extend(perm.iter().map(|&p| v[p as usize]));
-            v[..perm.len()].copy_from_slice(tmp);
+            tmp.reserve(n);
+            let spare = &mut tmp.spare_capacity_mut()[..n];
+            for (d, s) in spare[ns..].iter_mut().zip(&v[ns..]) {
+                d.write(*s);
+            }
+            let dp = SharedMut::new(&mut spare[..ns]);
+            let src = &v[..];
+            let gather = |tid: usize, m: usize| {
+                let r = team::share(tid, m, ns);
+                // SAFETY: thread tid alone writes places r of the scratch buffer.
+                let d = unsafe { dp.slice(r.start, r.end) };
+                for (k, dst) in r.zip(d.iter_mut()) {
+                    dst.write(src[perm[k] as usize]);
+                }
+            };
+            if ns >= PARALLEL_PERMUTE && team::threads() > 1 {
+                team::run(&gather);
+            } else {
+                gather(0, 1);
+            }
+            // SAFETY: places [0, ns) were written by the gather, [ns, n) by the copy above.
+            unsafe { tmp.set_len(n) };
+            std::mem::swap(v, tmp);
         }
         apply(&mut self.x, perm, &mut scratch.v3);
         apply(&mut self.v, perm, &mut scratch.v3);
@@ -197,6 +225,9 @@ impl State {
     }
 }
 
+/// Small particles from which [`State::permute_small`] gathers on the thread team.
+const PARALLEL_PERMUTE: usize = 4096;
+
 /// Reusable buffers for [`State::permute_small`].
 #[derive(Debug, Default)]
 pub struct PermuteScratch {
@@ -223,4 +254,65 @@ pub fn wrap_coord(x: f64, l: f64) -> f64 {
 #[inline]
 pub fn wrap_point(p: DVec3, lx: f64, lz: f64) -> DVec3 {
     DVec3::new(wrap_coord(p.x, lx), p.y, wrap_coord(p.z, lz))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The permutation moves every array's small particles alike and keeps the large ones,
+    /// on one thread and on the team (enough particles for the parallel gather), twice in a
+    /// row (the second reuses the swapped-in scratch buffers).
+    #[test]
+    fn permute_small_moves_every_array_alike_on_any_thread_count() {
+        let (ns, nl) = (PARALLEL_PERMUTE + 1000, 2);
+        let n = ns + nl;
+        let vec3 = |k: usize, s: f64| DVec3::new(k as f64 * s, 1.0 + k as f64, -(k as f64));
+        let mut st = State {
+            id: (0..n as u32).collect(),
+            species: (0..n).map(|k| (k % 3) as u8).collect(),
+            radius: (0..n).map(|k| k as f64 * 1e-3).collect(),
+            x: (0..n).map(|k| vec3(k, 1.0)).collect(),
+            v: (0..n).map(|k| vec3(k, 2.0)).collect(),
+            w: (0..n).map(|k| vec3(k, 3.0)).collect(),
+            f: (0..n).map(|k| vec3(k, 4.0)).collect(),
+            t: (0..n).map(|k| vec3(k, 5.0)).collect(),
+            n_small: ns,
+            ..State::default()
+        };
+        st.x_ref.clone_from(&st.x);
+        // new slot k takes old slot (11 k + 3) mod ns (11 and ns are coprime)
+        assert_ne!(ns % 11, 0);
+        let perm: Vec<u32> = (0..ns).map(|k| ((11 * k + 3) % ns) as u32).collect();
+        let mut want = st.clone();
+        for _ in 0..2 {
+            let old = want.clone();
+            for k in 0..ns {
+                let p = perm[k] as usize;
+                want.id[k] = old.id[p];
+                want.species[k] = old.species[p];
+                want.radius[k] = old.radius[p];
+                want.x[k] = old.x[p];
+                want.v[k] = old.v[p];
+                want.w[k] = old.w[p];
+                want.f[k] = old.f[p];
+                want.t[k] = old.t[p];
+            }
+        }
+        want.update_slots();
+        for threads in 1..=2 {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            let got = pool.install(|| {
+                let mut s = st.clone();
+                let mut scratch = PermuteScratch::default();
+                s.permute_small(&perm, &mut scratch);
+                s.permute_small(&perm, &mut scratch);
+                s
+            });
+            assert_eq!(got, want, "{threads} threads");
+        }
+    }
 }
