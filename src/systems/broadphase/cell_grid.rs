@@ -4,7 +4,12 @@
 //! cell, not millions of empty ones). Cells are ranked along a Morton curve; sorting the
 //! particles by cell rank gives the storage order, so every cell is a contiguous slot range.
 
+use super::counting_sort::counting_sort;
+use crate::systems::team::{self, SharedMut};
 use glam::DVec3;
+
+/// Points from which [`CellGrid::sort`] runs on the step's thread team.
+const PARALLEL_SORT: usize = 4096;
 
 /// Grid geometry and per-cell slot ranges.
 #[derive(Debug, Clone, Default)]
@@ -24,6 +29,8 @@ pub struct CellGrid {
     pub start: Vec<u32>,
     /// Cell (linear index) of each small particle, storage order.
     pub cell_of: Vec<u32>,
+    /// The cells in the order before the last sort (workspace).
+    cell_ws: Vec<u32>,
     dims: (usize, usize, usize),
 }
 
@@ -107,35 +114,55 @@ impl CellGrid {
     }
 
     /// Counting sort of the points by cell rank: fills `perm` (new slot → old slot), the cell
-    /// ranges, and `cell_of` in the new order. Stable, so equal cells keep their order.
+    /// ranges, and `cell_of` in the new order. Stable, so equal cells keep their order. The
+    /// cells and the sort run on the step's team for many points (same result).
     pub fn sort(&mut self, x: &[DVec3], perm: &mut Vec<u32>, counts: &mut Vec<u32>) {
-        let nc = self.ncells();
-        counts.clear();
-        counts.resize(nc + 1, 0);
-        let mut cell_tmp = std::mem::take(&mut self.cell_of);
-        cell_tmp.clear();
-        for p in x {
-            let (ix, iy, iz) = self.coords(*p);
-            let r = self.rank[self.linear(ix, iy, iz)];
-            cell_tmp.push(self.linear(ix, iy, iz) as u32);
-            counts[r as usize + 1] += 1;
+        let n = x.len();
+        let parallel = n >= PARALLEL_SORT && team::threads() > 1;
+        // each point's cell, in the old order
+        let mut cell_old = std::mem::take(&mut self.cell_ws);
+        cell_old.clear();
+        cell_old.resize(n, 0);
+        let op = SharedMut::new(&mut cell_old);
+        let g = &*self;
+        let find = |tid: usize, m: usize| {
+            let r = team::share(tid, m, n);
+            // SAFETY: thread tid alone writes the cells of its share r.
+            let c = unsafe { op.slice(r.start, r.end) };
+            for (k, p) in c.iter_mut().zip(&x[r]) {
+                let (ix, iy, iz) = g.coords(*p);
+                *k = g.linear(ix, iy, iz) as u32;
+            }
+        };
+        if parallel {
+            team::run(&find);
+        } else {
+            find(0, 1);
         }
-        for r in 0..nc {
-            counts[r + 1] += counts[r];
-        }
-        self.start.clear();
-        self.start.extend_from_slice(counts);
+        let mut cell_new = std::mem::take(&mut self.cell_of);
+        cell_new.clear();
+        cell_new.resize(n, 0);
         perm.clear();
-        perm.resize(x.len(), 0);
-        let mut cell_new = vec![0u32; x.len()];
-        for (old, &lin) in cell_tmp.iter().enumerate() {
-            let r = self.rank[lin as usize] as usize;
-            let k = counts[r] as usize;
-            counts[r] += 1;
-            perm[k] = old as u32;
-            cell_new[k] = lin;
-        }
+        perm.resize(n, 0);
+        let (pp, np) = (SharedMut::new(perm), SharedMut::new(&mut cell_new));
+        let (rank, old) = (&self.rank, &cell_old);
+        let mut start = std::mem::take(&mut self.start);
+        counting_sort(
+            n,
+            self.ncells(),
+            parallel,
+            &|i| rank[old[i] as usize] as usize,
+            &mut start,
+            counts,
+            // SAFETY: each place k is handed out once (see `counting_sort`).
+            &|i, k| unsafe {
+                pp.slice(k, k + 1)[0] = i as u32;
+                np.slice(k, k + 1)[0] = old[i];
+            },
+        );
+        self.start = start;
         self.cell_of = cell_new;
+        self.cell_ws = cell_old;
     }
 
     /// Slot range of the cell at linear index `lin`.

@@ -6,7 +6,8 @@
 //! are built, each new pair looks its history up in the short row of its owner's id.
 //! Partner keys: mobile and glued spheres use their particle ids, walls `WALL_KEY - k`.
 
-use crate::systems::team::{self, SharedMut};
+use super::counting_sort::counting_sort;
+use crate::systems::team::SharedMut;
 use glam::DVec3;
 
 /// Stashed entries below which [`HistoryStash::finish`] runs on one thread.
@@ -29,7 +30,7 @@ pub struct HistoryStash {
     start: Vec<u32>,
     partner: Vec<u32>,
     xi: Vec<DVec3>,
-    /// Per thread and owner id: entries counted, then the next place (workspace).
+    /// Workspace of the counting sort.
     counts: Vec<u32>,
 }
 
@@ -57,73 +58,32 @@ impl HistoryStash {
     }
 
     /// Index the stash by owner id (ids below `n_ids`). Entries keep their push order
-    /// within an owner, so lookups are deterministic.
-    ///
-    /// A counting sort on the step's team: thread t counts the owners of its share of the
-    /// entries (in push order), the places of each owner's entries are laid out owner by
-    /// owner and within an owner share by share, and each thread moves its entries there.
-    /// The result is the same for any thread count.
+    /// within an owner, so lookups are deterministic: a stable counting sort by owner, on
+    /// the step's team when the stash is large ([`counting_sort`]).
     pub fn finish(&mut self, n_ids: usize) {
         let total = self.raw.len();
-        let nt = if total >= PARALLEL_ENTRIES {
-            team::threads()
-        } else {
-            1
-        };
-        self.start.clear();
-        self.start.resize(n_ids + 1, 0);
-        self.counts.clear();
-        self.counts.resize(nt * n_ids, 0);
-        let raw = &self.raw;
-        let cp = SharedMut::new(&mut self.counts);
-        let run = |f: &(dyn Fn(usize, usize) + Sync)| {
-            if nt > 1 {
-                team::run(f);
-            } else {
-                f(0, 1);
-            }
-        };
-        run(&|tid, m| {
-            // SAFETY: thread tid alone uses counts row tid.
-            let c = unsafe { cp.slice(tid * n_ids, (tid + 1) * n_ids) };
-            for &(o, _, _) in &raw[team::share(tid, m, total)] {
-                c[o as usize] += 1;
-            }
-        });
-        // places: owner by owner, and within an owner thread by thread
-        let mut next = 0u32;
-        for o in 0..n_ids {
-            self.start[o] = next;
-            for t in 0..nt {
-                let k = &mut self.counts[t * n_ids + o];
-                let c = *k;
-                *k = next;
-                next += c;
-            }
-        }
-        self.start[n_ids] = next;
         self.partner.clear();
         self.partner.resize(total, 0);
         self.xi.clear();
         self.xi.resize(total, DVec3::ZERO);
-        let (cp, pp, xp) = (
-            SharedMut::new(&mut self.counts),
+        let raw = &self.raw;
+        let (pp, xp) = (
             SharedMut::new(&mut self.partner),
             SharedMut::new(&mut self.xi),
         );
-        run(&|tid, m| {
-            // SAFETY: counts row tid is thread tid's; the places it hands out are disjoint
-            // from every other thread's (laid out above), one entry each.
-            let c = unsafe { cp.slice(tid * n_ids, (tid + 1) * n_ids) };
-            for &(o, p, x) in &raw[team::share(tid, m, total)] {
-                let k = c[o as usize] as usize;
-                c[o as usize] += 1;
-                unsafe {
-                    pp.slice(k, k + 1)[0] = p;
-                    xp.slice(k, k + 1)[0] = x;
-                }
-            }
-        });
+        counting_sort(
+            total,
+            n_ids,
+            total >= PARALLEL_ENTRIES,
+            &|i| raw[i].0 as usize,
+            &mut self.start,
+            &mut self.counts,
+            // SAFETY: each place k is handed out once (see `counting_sort`).
+            &|i, k| unsafe {
+                pp.slice(k, k + 1)[0] = raw[i].1;
+                xp.slice(k, k + 1)[0] = raw[i].2;
+            },
+        );
     }
 
     /// ξ of `owner` relative to `partner`, zero if none was stashed.

@@ -7,6 +7,7 @@
 //! exactly.
 
 pub mod cell_grid;
+pub mod counting_sort;
 pub mod history_stash;
 pub mod large;
 pub mod pair_list;
