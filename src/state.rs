@@ -301,10 +301,7 @@ mod tests {
         }
         want.update_slots();
         for threads in 1..=2 {
-            let pool = rayon::ThreadPoolBuilder::new()
-                .num_threads(threads)
-                .build()
-                .unwrap();
+            let pool = crate::systems::team::pool(threads);
             let got = pool.install(|| {
                 let mut s = st.clone();
                 let mut scratch = PermuteScratch::default();

@@ -432,17 +432,19 @@ impl<T> SharedMut<T> {
     }
 }
 
+/// A rayon pool of `n` threads, for tests that run code on a team of that size.
+#[cfg(test)]
+pub fn pool(n: usize) -> rayon::ThreadPool {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(n)
+        .build()
+        .unwrap()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use std::sync::atomic::AtomicU64;
-
-    fn pool(n: usize) -> rayon::ThreadPool {
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
-            .build()
-            .unwrap()
-    }
 
     #[test]
     fn every_part_runs_once_per_pass() {

@@ -81,10 +81,7 @@ mod tests {
         let mut want: Vec<usize> = (0..n).collect();
         want.sort_by_key(|&i| keys[i]);
         for threads in 1..=3 {
-            let pool = rayon::ThreadPoolBuilder::new()
-                .num_threads(threads)
-                .build()
-                .unwrap();
+            let pool = crate::systems::team::pool(threads);
             let got = Mutex::new(vec![usize::MAX; n]);
             let (mut start, mut counts) = (vec![], vec![]);
             pool.install(|| {

@@ -155,10 +155,7 @@ mod tests {
         let mut want = raw.clone();
         want.sort_by_key(|e| e.0);
         for threads in 1..=3 {
-            let pool = rayon::ThreadPoolBuilder::new()
-                .num_threads(threads)
-                .build()
-                .unwrap();
+            let pool = crate::systems::team::pool(threads);
             let s = pool.install(|| {
                 let mut s = HistoryStash::default();
                 s.extend(&raw);
