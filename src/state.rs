@@ -167,11 +167,7 @@ impl State {
                     dst.write(src[perm[k] as usize]);
                 }
             };
-            if ns >= PARALLEL_PERMUTE && team::threads() > 1 {
-                team::run(&gather);
-            } else {
-                gather(0, 1);
-            }
+            team::run_if(ns >= PARALLEL_PERMUTE, &gather);
             // SAFETY: places [0, ns) were written by the gather, [ns, n) by the copy above.
             unsafe { tmp.set_len(n) };
             std::mem::swap(v, tmp);

@@ -144,6 +144,16 @@ pub fn threads() -> usize {
     rayon::current_num_threads().max(1)
 }
 
+/// [`run`] when `parallel`, else `f(0, 1)` on the calling thread (a pass too small to be
+/// worth waking the team).
+pub fn run_if(parallel: bool, f: &(dyn Fn(usize, usize) + Sync)) {
+    if parallel {
+        run(f);
+    } else {
+        f(0, 1);
+    }
+}
+
 /// Run `f(tid, n)` for `tid` in `0..n` (n = [`threads`]), concurrently, and return when all
 /// have finished. A panic in any part is propagated after all parts ended.
 pub fn run(f: &(dyn Fn(usize, usize) + Sync)) {

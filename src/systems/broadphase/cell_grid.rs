@@ -118,7 +118,7 @@ impl CellGrid {
     /// cells and the sort run on the step's team for many points (same result).
     pub fn sort(&mut self, x: &[DVec3], perm: &mut Vec<u32>, counts: &mut Vec<u32>) {
         let n = x.len();
-        let parallel = n >= PARALLEL_SORT && team::threads() > 1;
+        let parallel = n >= PARALLEL_SORT;
         // each point's cell, in the old order
         let mut cell_old = std::mem::take(&mut self.cell_ws);
         cell_old.clear();
@@ -134,11 +134,7 @@ impl CellGrid {
                 *k = g.linear(ix, iy, iz) as u32;
             }
         };
-        if parallel {
-            team::run(&find);
-        } else {
-            find(0, 1);
-        }
+        team::run_if(parallel, &find);
         let mut cell_new = std::mem::take(&mut self.cell_of);
         cell_new.clear();
         cell_new.resize(n, 0);

@@ -22,13 +22,7 @@ pub fn counting_sort(
     place: &(dyn Fn(usize, usize) + Sync),
 ) {
     let nt = if parallel { team::threads() } else { 1 };
-    let run = |f: &(dyn Fn(usize, usize) + Sync)| {
-        if nt > 1 {
-            team::run(f);
-        } else {
-            f(0, 1);
-        }
-    };
+    let run = |f: &(dyn Fn(usize, usize) + Sync)| team::run_if(nt > 1, f);
     counts.clear();
     counts.resize(nt * nk, 0);
     let cp = team::SharedMut::new(counts);

@@ -116,15 +116,6 @@ fn rows_threads(rows: usize) -> usize {
     }
 }
 
-/// Run `f(tid, nt)` for every `tid` of `nt` threads: on the team, or inline when `nt` is 1.
-fn run_rows(nt: usize, f: &(dyn Fn(usize, usize) + Sync)) {
-    if nt > 1 {
-        team::run(f);
-    } else {
-        f(0, 1);
-    }
-}
-
 /// All neighbour lists and their bookkeeping.
 #[derive(Debug, Default)]
 pub struct Lists {
@@ -245,7 +236,7 @@ impl Lists {
                 }
             }
         };
-        run_rows(nt, &collect);
+        team::run_if(nt > 1, &collect);
         for part in &self.stash_parts[..nt] {
             self.stash.extend(part);
         }
@@ -298,7 +289,7 @@ impl Lists {
                 }
             }
         };
-        run_rows(rows_threads(rows), &look);
+        team::run_if(rows_threads(rows) > 1, &look);
         for (e, h) in self.extra.iter().zip(self.extra_hist.iter_mut()) {
             let partner = if e.glued {
                 st.glued.id[e.b as usize]

@@ -144,6 +144,7 @@ fn rows(g: &Geo, i0: usize, part: &mut RowPart, start: &mut [u32], work: &mut [u
         let lin = g.grid.cell_of[i] as usize;
         let (_, cell_end) = g.grid.range(lin);
         forward_hood(g, lin, &mut hood);
+        let hood_len: usize = hood.iter().map(|&(a, b, _, _)| b - a).sum();
         while i < cell_end.min(i1) {
             let a = part.nbr.len();
             start[i - i0] = a as u32;
@@ -152,15 +153,14 @@ fn rows(g: &Geo, i0: usize, part: &mut RowPart, start: &mut [u32], work: &mut [u
             // room for every candidate of the row, so each candidate is written to the next
             // free place and the length advances only for a neighbour (no branch to
             // mispredict on the one candidate in seven that is one)
-            let candidates =
-                (cell_end - i - 1) + hood.iter().map(|&(a, b, _, _)| b - a).sum::<usize>();
-            part.nbr.reserve(candidates);
+            part.nbr.reserve(cell_end - i - 1 + hood_len);
             let base = part.nbr.as_mut_ptr();
             let mut len = a;
             let mut touching = 0u32;
             let mut take = |j: usize, code: u32, shift: DVec3| {
-                // SAFETY: j comes from a cell range, within 0..n; len < a + candidates ≤
-                // capacity, as at most one place is taken per candidate.
+                // SAFETY: j comes from a cell range, within 0..n; at most one place is
+                // taken per candidate, so len stays below a + the row's candidates, the
+                // room reserved above.
                 unsafe {
                     let (xj, rj) = (*x.get_unchecked(j), *radius.get_unchecked(j));
                     let r2 = (xi - xj - shift).length_squared();
@@ -314,7 +314,7 @@ impl SsList {
                 )
             }
         };
-        super::run_rows(nt, &find);
+        team::run_if(nt > 1, &find);
         // work of the rows' pairs outside this list that their block evaluates (glued, walls)
         extra_work(&mut self.cross_start[..n]);
         balanced_bounds(
@@ -378,7 +378,7 @@ impl SsList {
                 }
             }
         };
-        super::run_rows(nt, &place);
+        team::run_if(nt > 1, &place);
         self.start[n] = total as u32;
         self.cross_start[0] = 0;
         for i in 0..n {
