@@ -1,7 +1,10 @@
-//! The commands of the CLI, as library functions (`main.rs` only parses arguments).
+//! The commands of the CLI, as library functions: the grammar ([`cli`]), carrying a command
+//! out ([`commands`]), and one module per command's work (`main.rs` only parses and exits).
 
 pub mod bench;
 pub mod check;
+pub mod cli;
+pub mod commands;
 pub mod export;
 pub mod plot;
 pub mod probes;

@@ -1,0 +1,174 @@
+//! The command line's grammar (clap): the commands, their arguments and help texts.
+//! `main.rs` parses it; [`crate::app::commands::execute`] carries a command out.
+
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+
+#[derive(Parser)]
+#[command(
+    name = "granlift",
+    version,
+    about = "DEM simulator for dense granular flows"
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand)]
+pub enum Command {
+    /// Run a scene.
+    Run {
+        /// The scene file (RON).
+        scene: PathBuf,
+        /// Output folder (default: runs/<scene file stem>/).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Override the scene's duration [s].
+        #[arg(long)]
+        duration: Option<f64>,
+        /// Worker threads (default: all cores). Results do not depend on it.
+        #[arg(long)]
+        threads: Option<usize>,
+        /// No progress output.
+        #[arg(long)]
+        quiet: bool,
+        /// Continue from the checkpoint in the output folder.
+        #[arg(long)]
+        resume: bool,
+        /// Stop with a checkpoint after this many steps (testing the resume path).
+        #[arg(long, hide = true)]
+        stop_after_steps: Option<u64>,
+        /// Start from the final state of another run (its folder or checkpoint file).
+        #[arg(long)]
+        from: Option<PathBuf>,
+    },
+    /// Validate a scene and print its derived numbers; runs nothing.
+    Check { scene: PathBuf },
+    /// Evaluate an intruder run: lift ± error, ΔP/P0, ΔT/T0 and the models.
+    Lift {
+        run: PathBuf,
+        /// The intruder-free reference run (same flow) for ΔP, ΔT, φ, I_θ.
+        #[arg(long)]
+        reference: Option<PathBuf>,
+        /// Scale Σ of van der Vaart's Saffman term (S = Σ ρ_p g_y d_p²).
+        #[arg(long, default_value_t = std::f64::consts::PI / 6.0)]
+        vdv_sigma: f64,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Run a sweep of intruder cases (resumable), write sweep.csv and the figures.
+    Sweep {
+        sweep: PathBuf,
+        /// Output folder (default: runs/<sweep file stem>/).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Cases run at the same time.
+        #[arg(long, default_value_t = 1)]
+        jobs: usize,
+        /// Threads per case (default: all cores / jobs).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Folder of developed states shared between sweeps (default: <out>/../cache).
+        #[arg(long)]
+        cache: Option<PathBuf>,
+        #[arg(long)]
+        quiet: bool,
+        /// Print the run folders and stop.
+        #[arg(long)]
+        plan: bool,
+    },
+    /// Write a run's state (checkpoint) as a LAMMPS data file (atom_style sphere, SI units).
+    ExportLammps {
+        scene: PathBuf,
+        /// A run folder or checkpoint file.
+        from: PathBuf,
+        /// The data file to write.
+        out: PathBuf,
+    },
+    /// Reports: `speed-error` runs the chute at several time steps, integrators and skins and
+    /// writes docs/speed-vs-error.md and .svg.
+    Report {
+        /// Which report (speed-error).
+        what: String,
+        /// Base scene.
+        #[arg(long, default_value = "scenes/sweeps/quick_base.ron")]
+        scene: PathBuf,
+        /// Output folder.
+        #[arg(long, default_value = "docs")]
+        out: PathBuf,
+        /// Averaging time of each profile and lift measurement [s of simulated time].
+        #[arg(long, default_value_t = 2.0)]
+        average: f64,
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Write the SVG figures of a run or sweep folder.
+    Plot { dir: PathBuf },
+    /// Particle-steps per second on a developed state, with a breakdown by system.
+    Bench {
+        scene: PathBuf,
+        /// Timed steps.
+        #[arg(long, default_value_t = 2000)]
+        steps: u64,
+        /// Worker threads.
+        #[arg(long, default_value_t = 1)]
+        threads: usize,
+        /// A run folder (or checkpoint file) of this scene to start from.
+        #[arg(long)]
+        from: Option<PathBuf>,
+        /// Untimed warm-up before the timed steps [s of simulated time].
+        #[arg(long, default_value_t = 0.0)]
+        warmup: f64,
+        /// Start from a smaller run's state tiled over this scene's wider box (the scaling
+        /// scenes; the run folder's scene.ron says the source box). Give a warm-up.
+        #[arg(long, conflicts_with = "from")]
+        tile_from: Option<PathBuf>,
+        /// Print one JSON object instead of the table.
+        #[arg(long)]
+        json: bool,
+        /// Alternate the contact scan's prefetch off and on during the timed steps and
+        /// report the time per step of each (an in-process A/B comparison; the prefetch
+        /// changes no result).
+        #[arg(long)]
+        ab_prefetch: bool,
+    },
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::CommandFactory;
+
+    /// clap's own consistency checks of the grammar (duplicate names, conflicts that name
+    /// unknown arguments, defaults that do not parse), which otherwise fire only when the
+    /// broken command is used.
+    #[test]
+    fn the_grammar_is_consistent() {
+        Cli::command().debug_assert();
+    }
+
+    #[test]
+    fn bench_defaults_to_one_thread_and_2000_steps() {
+        let c = Cli::try_parse_from(["granlift", "bench", "s.ron"]).unwrap();
+        match c.command {
+            Command::Bench { steps, threads, .. } => assert_eq!((steps, threads), (2000, 1)),
+            _ => panic!("not bench"),
+        }
+    }
+
+    #[test]
+    fn tile_from_conflicts_with_from() {
+        let e = Cli::try_parse_from([
+            "granlift",
+            "bench",
+            "s.ron",
+            "--from",
+            "a",
+            "--tile-from",
+            "b",
+        ]);
+        assert!(e.is_err());
+    }
+}

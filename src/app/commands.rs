@@ -1,0 +1,312 @@
+//! Carrying out one command of the CLI ([`crate::app::cli::Command`]): load its inputs, call
+//! the library function that does the work, print its report. Every failure comes back as a
+//! [`Failure`]: the text to print on stderr and the exit status (2 for bad input such as an
+//! invalid scene file, 1 for a failed run, 130 for a run interrupted with a checkpoint), so
+//! `main.rs` only prints it and exits.
+
+use crate::app::cli::Command;
+use crate::app::{bench, check, export, plot, run, speed_error, sweep, tile};
+use crate::lift::experiment;
+use crate::output::{atomic, checkpoint};
+use crate::scene::{self, Scene};
+use std::path::{Path, PathBuf};
+
+/// Why a command failed: what to print on stderr (already printed when `None`) and the exit
+/// status.
+#[derive(Debug)]
+pub struct Failure {
+    pub code: u8,
+    pub message: Option<String>,
+}
+
+impl Failure {
+    /// A failed command (exit status 1): `error: {what}`.
+    fn error(what: impl std::fmt::Display) -> Failure {
+        Failure {
+            code: 1,
+            message: Some(format!("error: {what}")),
+        }
+    }
+
+    /// Bad input (exit status 2): `error: {what}`.
+    fn input(what: impl std::fmt::Display) -> Failure {
+        Failure {
+            code: 2,
+            ..Failure::error(what)
+        }
+    }
+}
+
+/// Carry out `command`.
+pub fn execute(command: Command) -> Result<(), Failure> {
+    match command {
+        Command::Check { scene } => {
+            let (s, warnings) = load(&scene)?;
+            print!("{}", check::report(&s, &warnings));
+            Ok(())
+        }
+        Command::Lift {
+            run,
+            reference,
+            vdv_sigma,
+            json,
+        } => lift(&run, reference.as_deref(), vdv_sigma, json),
+        Command::Sweep {
+            sweep,
+            out,
+            jobs,
+            threads,
+            cache,
+            quiet,
+            plan,
+        } => {
+            let out = out.unwrap_or_else(|| default_out(&sweep, "sweep"));
+            let threads = threads.unwrap_or((cores() / jobs.max(1)).max(1));
+            let opts = sweep::SweepOptions {
+                plan,
+                out: out.clone(),
+                jobs,
+                threads,
+                cache,
+                quiet,
+            };
+            let rs = sweep::run_sweep(&sweep, &opts).map_err(Failure::error)?;
+            if !quiet {
+                eprintln!("sweep: {} cases in {}", rs.len(), out.display());
+                print!(
+                    "{}",
+                    std::fs::read_to_string(out.join("sweep.csv")).unwrap_or_default()
+                );
+            }
+            Ok(())
+        }
+        Command::Report {
+            what,
+            scene,
+            out,
+            average,
+            quiet,
+        } => {
+            if what != "speed-error" {
+                return Err(Failure::input(format!(
+                    "unknown report `{what}`; available: speed-error"
+                )));
+            }
+            speed_error::report(&scene, &out, average, quiet).map_err(Failure::error)?;
+            println!("{}", out.join("speed-vs-error.md").display());
+            Ok(())
+        }
+        Command::ExportLammps { scene, from, out } => {
+            let (s, _) = load(&scene)?;
+            let text =
+                export::lammps_data(&s, &checkpoint::path_of(&from)).map_err(Failure::error)?;
+            std::fs::write(&out, text).map_err(Failure::error)
+        }
+        Command::Plot { dir } => {
+            for f in plot_folder(&dir).map_err(Failure::error)? {
+                println!("{}", dir.join(f).display());
+            }
+            Ok(())
+        }
+        Command::Bench {
+            scene,
+            steps,
+            threads,
+            from,
+            warmup,
+            tile_from,
+            json,
+            ab_prefetch,
+        } => {
+            let (mut s, _) = load(&scene)?;
+            if let Some(src) = &tile_from {
+                s = tile::tiled_scene(&s, src).map_err(Failure::input)?;
+            }
+            let r = thread_pool(threads)?
+                .install(|| {
+                    let mut sim = bench::prepare(&s, from.as_deref(), warmup)?;
+                    drop(s);
+                    // the tiled particle list has done its job; keep it out of the memory figure
+                    sim.scene.particles = Vec::new();
+                    sim.scene.glued = Vec::new();
+                    Ok::<_, String>(bench::bench(&mut sim, steps, ab_prefetch))
+                })
+                .map_err(Failure::error)?;
+            if json {
+                println!("{}", serde_json::to_string(&r).unwrap_or_default());
+            } else {
+                print!("{}", bench::report(&r));
+            }
+            Ok(())
+        }
+        Command::Run {
+            scene,
+            out,
+            duration,
+            threads,
+            quiet,
+            resume,
+            stop_after_steps,
+            from,
+        } => {
+            let (s, warnings) = load(&scene)?;
+            if !quiet {
+                for w in &warnings {
+                    eprintln!("{w}");
+                }
+            }
+            let opts = run::RunOptions {
+                out: out.unwrap_or_else(|| default_out(&scene, "run")),
+                duration,
+                threads: threads.unwrap_or_else(cores),
+                quiet,
+                resume,
+                stop_after_steps,
+                from,
+            };
+            match thread_pool(opts.threads)?.install(|| run::run(s, &scene, &opts)) {
+                Ok(summary) => {
+                    if !quiet {
+                        eprintln!("outputs in {}", opts.out.display());
+                        if let (Some(h), Some(p)) = (summary.h_c_m, summary.phi_bulk) {
+                            eprintln!("h_c = {h:.4} m, bulk φ = {p:.4} (time-averaged)");
+                        }
+                    }
+                    Ok(())
+                }
+                Err(run::RunError::Interrupted {
+                    step,
+                    t,
+                    dir,
+                    scene,
+                }) => Err(Failure {
+                    code: 130,
+                    message: Some(format!(
+                        "interrupted at step {step} (t = {t:.4} s); checkpoint written.\n\
+                         resume with: granlift run {scene} --resume --out {dir}"
+                    )),
+                }),
+                Err(e) => Err(Failure::error(e)),
+            }
+        }
+    }
+}
+
+/// Load and validate a scene; a bad scene file is reported with miette (file, line, column,
+/// the offending line, what is allowed) and exits with 2.
+fn load(path: &Path) -> Result<(Scene, Vec<String>), Failure> {
+    scene::load(path).map(|(s, _, w)| (s, w)).map_err(|e| {
+        eprintln!("{:?}", miette::Report::new(e));
+        Failure {
+            code: 2,
+            message: None,
+        }
+    })
+}
+
+/// `runs/<stem of the input file>` (or `runs/<fallback>`).
+fn default_out(input: &Path, fallback: &str) -> PathBuf {
+    let stem = input
+        .file_stem()
+        .map(|s| s.to_string_lossy().to_string())
+        .unwrap_or_else(|| fallback.into());
+    PathBuf::from("runs").join(stem)
+}
+
+fn cores() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get())
+}
+
+/// Evaluate an intruder run, print the result and keep it as `lift.json` in the run folder.
+fn lift(dir: &Path, reference: Option<&Path>, sigma: f64, json: bool) -> Result<(), Failure> {
+    let r = experiment::evaluate(dir, reference, sigma).map_err(Failure::error)?;
+    let text = serde_json::to_string_pretty(&r).unwrap_or_default();
+    if json {
+        println!("{text}");
+    } else {
+        print!("{}", experiment::report(&r));
+    }
+    // a convenience copy: the report above is the result, so a read-only folder is no error
+    let _ = atomic::write_atomic(&dir.join("lift.json"), text.as_bytes());
+    Ok(())
+}
+
+/// The figures of a sweep folder (it has a `sweep.csv`; the cases' `lift_*.json`) or of a
+/// run folder.
+fn plot_folder(dir: &Path) -> Result<Vec<String>, String> {
+    if !dir.join("sweep.csv").exists() {
+        return plot::plot_run(dir);
+    }
+    let mut rs = vec![];
+    if let Ok(rd) = std::fs::read_dir(dir) {
+        for e in rd.flatten() {
+            let p = e.path();
+            if p.file_name()
+                .is_some_and(|n| n.to_string_lossy().starts_with("lift_"))
+                && let Ok(t) = std::fs::read_to_string(&p)
+                && let Ok(r) = serde_json::from_str(&t)
+            {
+                rs.push(r);
+            }
+        }
+    }
+    plot::plot_sweep(dir, &rs)
+}
+
+/// The pool (and so the step's thread team) for `threads` threads. The team's workers
+/// busy-wait between the passes of a step, so more threads than cores slows a run down
+/// (measured on 2 cores: 1.39e7 particle-steps/s with 2 threads, 1.0e7 with 3, 8.2e6 with 8):
+/// say so, but do what was asked.
+fn thread_pool(threads: usize) -> Result<rayon::ThreadPool, Failure> {
+    let cores = cores();
+    if threads > cores {
+        eprintln!(
+            "warning: {threads} threads on {cores} cores: the step's threads wait for each other \
+             busily, so a run with more threads than cores is slower; --threads {cores} is faster"
+        );
+    }
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| Failure::error(format!("cannot start {threads} threads: {e}")))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_output_folder_defaults_to_runs_and_the_file_stem() {
+        assert_eq!(
+            default_out(Path::new("scenes/chute25.ron"), "run"),
+            PathBuf::from("runs/chute25")
+        );
+        assert_eq!(
+            default_out(Path::new(""), "sweep"),
+            PathBuf::from("runs/sweep")
+        );
+    }
+
+    #[test]
+    fn an_unknown_report_is_bad_input() {
+        let f = execute(Command::Report {
+            what: "speed".into(),
+            scene: "x.ron".into(),
+            out: "docs".into(),
+            average: 1.0,
+            quiet: true,
+        })
+        .unwrap_err();
+        assert_eq!(f.code, 2);
+        assert!(f.message.unwrap().contains("available: speed-error"));
+    }
+
+    #[test]
+    fn a_missing_scene_file_exits_with_2() {
+        let f = execute(Command::Check {
+            scene: "no/such/scene.ron".into(),
+        })
+        .unwrap_err();
+        assert_eq!(f.code, 2);
+    }
+}
