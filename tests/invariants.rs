@@ -9,6 +9,10 @@
 //!   by block; those of particles touching a large sphere in the serial pass), and the
 //!   particles' forces balance the base's and the plate's reactions.
 //!
+//! - Contact histories across a list rebuild: carried by slot through the re-sort (the
+//!   ordinary rebuild) they come out exactly as carried by particle id (the path of
+//!   insertion and checkpoint restore), bit for bit.
+//!
 //! Tolerances are rounding: forces are summed from O(100) terms of similar size, so the sum
 //! is zero to ~1e-13 of Σ|F|; positions near the boundary carry 1 ulp of the box length
 //! (~1e-18 m) against overlaps of ≥ 1e-6 m, so forces agree to ~1e-10 relative.
@@ -205,5 +209,50 @@ proptest! {
             mag += st.f[a].length();
         }
         prop_assert!(sum.length() <= 1e-13 * mag, "ΣF + R = {sum:?}, Σ|F| = {mag}");
+    }
+}
+
+prop_compose! {
+    /// A jittered 5 × 5 × 4 stack above the base with random velocities and spins.
+    fn stack()(jitter in proptest::collection::vec((-0.0004..0.0004f64, -0.0004..0.0004f64, -1.0..1.0f64, -0.5..0.5f64, -1.0..1.0f64, -100.0..100.0f64), 100))
+               -> Vec<P9> {
+        jitter.iter().enumerate().map(|(k, &(dx, dz, vx, vy, vz, w))| {
+            let (i, j, l) = (k % 5, (k / 5) % 5, k / 25);
+            (0.003 + 0.006 * i as f64 + dx, 0.008 + 0.0055 * l as f64, 0.003 + 0.006 * j as f64 + dz, vx, vy, vz, w, -w, 0.5 * w)
+        }).collect()
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 6, .. ProptestConfig::default() })]
+
+    /// Two identical runs of a stack flowing down a 25° rough base (dt 1e-5 s, so the
+    /// particles travel several cells and the re-sorts move them), interrupted 40 times by a
+    /// forced rebuild: `Lists::rebuild` in one (histories carried by slot), export + rebuild
+    /// with the exported histories in the other (carried by id). States and histories stay
+    /// identical to the bit, and the re-sorts did move particles.
+    #[test]
+    fn a_rebuild_carries_every_history_by_slot_as_by_id(parts in stack(), big in any::<bool>()) {
+        let text = base_scene(&parts, big)
+            .replace("dt: 1e-6", "dt: 1e-5")
+            .replace("Gravity(g: 0.0, theta_deg: 0.0)", "Gravity(g: 9.81, theta_deg: 25.0)");
+        let (mut a, mut b) = (sim(&text), sim(&text));
+        let (mut moved, mut carried) = (0, 0);
+        for _ in 0..40 {
+            for _ in 0..50 {
+                a.step(false);
+                b.step(false);
+            }
+            let ids = a.state.id.clone();
+            a.lists.rebuild(&mut a.state, &a.model);
+            let h = b.lists.export_history(&b.state);
+            b.lists.rebuild_with_history(&mut b.state, &b.model, &h);
+            moved += ids.iter().zip(&a.state.id).filter(|(p, q)| p != q).count();
+            prop_assert!(a.state == b.state);
+            let (ha, hb) = (a.lists.export_history(&a.state), b.lists.export_history(&b.state));
+            carried += ha.len();
+            prop_assert_eq!(ha, hb);
+        }
+        prop_assert!(moved > 0 && carried > 0, "moved {moved}, carried {carried}");
     }
 }

@@ -8,6 +8,7 @@
 
 pub mod cell_grid;
 pub mod counting_sort;
+pub mod history_carry;
 pub mod history_stash;
 pub mod large;
 pub mod pair_list;
@@ -172,6 +173,9 @@ pub struct Lists {
     perm: Vec<u32>,
     counts: Vec<u32>,
     scratch: PermuteScratch,
+    /// The previous list's rows during a rebuild, for the carry of the histories by slot
+    /// (workspace, see [`history_carry`]).
+    prev: history_carry::PrevRows,
     /// Per-thread buffers of the history stash (workspace).
     stash_parts: Vec<Vec<(u32, u32, DVec3)>>,
     /// Per-piece partial sums of the end-of-step pass (workspace).
@@ -208,15 +212,19 @@ impl Lists {
         (self.ss.n_pairs() + self.extra.len() + self.walls.len()) as f64 / n.max(1) as f64
     }
 
-    /// Stash every non-zero history by particle id (the small–small rows in parallel, into
-    /// one buffer per thread, concatenated in row order).
-    fn stash_histories(&mut self, st: &State) {
+    /// Stash every non-zero history by particle id (the small–small rows too when `rows`:
+    /// in parallel, into one buffer per thread, concatenated in row order).
+    fn stash_histories(&mut self, st: &State, rows: bool) {
         self.stash.clear();
         if !self.history || !self.built {
             return;
         }
         let ss = &self.ss;
-        let rows = st.n_small.min(ss.start.len().saturating_sub(1));
+        let rows = if rows {
+            st.n_small.min(ss.start.len().saturating_sub(1))
+        } else {
+            0
+        };
         let nt = rows_threads(rows);
         if self.stash_parts.len() < nt {
             self.stash_parts.resize_with(nt, Vec::new);
@@ -258,8 +266,8 @@ impl Lists {
         }
     }
 
-    /// Put stashed histories onto the new lists.
-    fn restore_histories(&mut self, st: &State) {
+    /// Put stashed histories onto the new lists (onto the small–small rows too when `rows`).
+    fn restore_histories(&mut self, st: &State, rows: bool) {
         self.extra_hist.clear();
         self.wall_hist.clear();
         if !self.history {
@@ -275,9 +283,9 @@ impl Lists {
         let ss = &mut self.ss;
         let (start, nbr, stash) = (&ss.start, &ss.nbr, &self.stash);
         let hp = SharedMut::new(&mut ss.hist);
-        let rows = st.n_small;
+        let ns = st.n_small;
         let look = |tid: usize, m: usize| {
-            let r = team::share(tid, m, rows);
+            let r = team::share(tid, m, ns);
             let (a, b) = (start[r.start] as usize, start[r.end] as usize);
             // SAFETY: the entries of the rows of thread `tid`, [a, b), are its alone.
             let hist = unsafe { hp.slice(a, b) };
@@ -289,7 +297,9 @@ impl Lists {
                 }
             }
         };
-        team::run_if(rows_threads(rows) > 1, &look);
+        if rows {
+            team::run_if(rows_threads(ns) > 1, &look);
+        }
         for (e, h) in self.extra.iter().zip(self.extra_hist.iter_mut()) {
             let partner = if e.glued {
                 st.glued.id[e.b as usize]
@@ -305,13 +315,36 @@ impl Lists {
 
     /// Rebuild everything from the current positions: wrap, sort along the cell order,
     /// build the lists, carry the histories over.
+    ///
+    /// The small–small histories follow their pairs by slot through the re-sort
+    /// ([`history_carry`]); the glued, wall and large-sphere pairs' go through the id-keyed
+    /// stash.
     pub fn rebuild(&mut self, st: &mut State, model: &Model) {
-        self.stash_histories(st);
+        let ns = st.n_small;
+        let by_slot = self.history
+            && self.built
+            && self.ss.start.len() == ns + 1
+            && self.ss.hist.len() == self.ss.nbr.len();
+        self.stash_histories(st, !by_slot);
+        if by_slot {
+            self.ss.swap_rows(&mut self.prev);
+        }
         for p in st.x.iter_mut() {
             *p = wrap_point(*p, model.lx, model.lz);
         }
         self.build_from_current(st, model);
-        self.restore_histories(st);
+        if by_slot {
+            let ss = &mut self.ss;
+            history_carry::carry(
+                &mut self.prev,
+                &self.perm,
+                &ss.start,
+                &ss.nbr,
+                &mut ss.hist,
+                rows_threads(ns) > 1,
+            );
+        }
+        self.restore_histories(st, !by_slot);
     }
 
     /// Rebuild from the current positions (any order) with the given exported histories
@@ -338,7 +371,7 @@ impl Lists {
                 }
             }
         }
-        self.restore_histories(st);
+        self.restore_histories(st, true);
     }
 
     /// Build the lists taking the current positions as reference (positions already wrapped):
@@ -610,7 +643,7 @@ impl Lists {
         for &(o, p, h) in history {
             self.stash.push(o, p, h);
         }
-        self.restore_histories(st);
+        self.restore_histories(st, true);
         self.rebuilds = rebuilds;
         self.last_build_step = last_build_step;
     }

@@ -413,6 +413,17 @@ impl SsList {
     }
 }
 
+impl SsList {
+    /// Exchange the rows (starts, entries, histories) with `prev`: before a rebuild, so that
+    /// the old rows stay readable for [`super::history_carry::carry`] while the new ones are
+    /// built in the buffers `prev` held.
+    pub fn swap_rows(&mut self, prev: &mut super::history_carry::PrevRows) {
+        std::mem::swap(&mut self.start, &mut prev.start);
+        std::mem::swap(&mut self.nbr, &mut prev.nbr);
+        std::mem::swap(&mut self.hist, &mut prev.hist);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
