@@ -249,6 +249,21 @@ fn take(q: &AtomicU64, front: bool) -> Option<usize> {
     }
 }
 
+/// `f(k, &mut v[k])` for every k: on the team when `parallel`, each thread over its share
+/// of the slice. For per-element maps, whose result does not depend on the split.
+pub fn for_each_mut<T: Send, F: Fn(usize, &mut T) + Sync>(parallel: bool, v: &mut [T], f: F) {
+    let n = v.len();
+    let p = SharedMut::new(v);
+    run_if(parallel, &|tid, m| {
+        let r = share(tid, m, n);
+        // SAFETY: the threads' shares are disjoint ranges of v, which outlives the pass.
+        let part = unsafe { p.slice(r.start, r.end) };
+        for (k, x) in r.zip(part) {
+            f(k, x);
+        }
+    });
+}
+
 /// The contiguous share of `items` that thread `tid` of `n` takes.
 #[inline]
 pub fn share(tid: usize, n: usize, items: usize) -> Range<usize> {
@@ -455,6 +470,24 @@ pub fn pool(n: usize) -> rayon::ThreadPool {
 mod tests {
     use super::*;
     use std::sync::atomic::AtomicU64;
+
+    /// Every element is visited once, with its own index, on any team size (odd lengths
+    /// too, whose shares differ by one).
+    #[test]
+    fn for_each_mut_visits_every_element_once_with_its_index() {
+        for n in [1, 2, 3] {
+            pool(n).install(|| {
+                for len in [0, 1, 7, 10_001] {
+                    let mut v = vec![0usize; len];
+                    for_each_mut(true, &mut v, |k, x| *x += k + 1);
+                    assert!(
+                        v.iter().enumerate().all(|(k, &x)| x == k + 1),
+                        "{n} threads, {len}"
+                    );
+                }
+            });
+        }
+    }
 
     #[test]
     fn every_part_runs_once_per_pass() {

@@ -329,9 +329,10 @@ impl Lists {
         if by_slot {
             self.ss.swap_rows(&mut self.prev);
         }
-        for p in st.x.iter_mut() {
-            *p = wrap_point(*p, model.lx, model.lz);
-        }
+        let (lx, lz) = (model.lx, model.lz);
+        team::for_each_mut(rows_threads(ns) > 1, &mut st.x, |_, p| {
+            *p = wrap_point(*p, lx, lz)
+        });
         self.build_from_current(st, model);
         if by_slot {
             let ss = &mut self.ss;
@@ -453,12 +454,17 @@ impl Lists {
         self.common = DVec3::ZERO;
         self.c_max = (0..st.n()).map(|a| st.radius[a]).fold(0.0, f64::max)
             + st.radius[..st.n_small].iter().copied().fold(0.0, f64::max);
-        self.u_adv.clear();
+        self.u_adv.resize(st.n(), 0.0);
         match &self.advect {
-            Some(prof) => self.u_adv.extend(st.x_ref.iter().map(|p| prof.at(p.y))),
+            Some(prof) => {
+                let x_ref = &st.x_ref;
+                team::for_each_mut(rows_threads(st.n()) > 1, &mut self.u_adv, |a, u| {
+                    *u = prof.at(x_ref[a].y)
+                });
+            }
             // no profile yet (first build, or a checkpoint without one): zeros keep the
             // rebuild test in bounds; `decide` then asks for a rebuild, which measures one
-            None => self.u_adv.resize(st.n(), 0.0),
+            None => self.u_adv.fill(0.0),
         }
         self.rebuilds += 1;
         self.last_build_step = st.step;
@@ -498,12 +504,12 @@ impl Lists {
             }
         }
         let pad = self.margin + self.skin;
-        self.near.clear();
-        self.near.extend((0..st.n()).map(|a| {
+        self.near.resize(st.n(), false);
+        team::for_each_mut(rows_threads(st.n()) > 1, &mut self.near, |a, near| {
             let y = st.x_ref[a].y;
             let r = st.radius[a];
-            !(y - r > hi + pad || y + r < lo - pad)
-        }));
+            *near = !(y - r > hi + pad || y + r < lo - pad);
+        });
     }
 
     /// Whether the list must be rebuilt before the next force evaluation. Exact: no

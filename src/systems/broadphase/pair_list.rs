@@ -332,9 +332,15 @@ impl SsList {
         self.nbr.resize(total, 0);
         self.owner.clear();
         self.owner.resize(total, 0);
-        let (ep, op) = (
+        // ξ: sized here (only a grown tail is written), zeroed by each thread for its rows
+        // in the placement below
+        self.hist.truncate(if history { total } else { 0 });
+        self.hist
+            .resize(if history { total } else { 0 }, DVec3::ZERO);
+        let (ep, op, hp) = (
             SharedMut::new(&mut self.nbr),
             SharedMut::new(&mut self.owner),
+            SharedMut::new(&mut self.hist),
         );
         let (parts, bounds) = (&self.parts[..nt], &self.block_start);
         // each row into place: its partners in its own block first, then the others, each
@@ -349,6 +355,9 @@ impl SsList {
             unsafe {
                 let (start, nin) = (sp.slice(r.start, r.end), np.slice(r.start, r.end));
                 let (owner, nbr) = (op.slice(off, off + len), ep.slice(off, off + len));
+                if history {
+                    hp.slice(off, off + len).fill(DVec3::ZERO);
+                }
                 for (k, i) in r.clone().enumerate() {
                     while bounds[blk + 1] as usize <= i {
                         blk += 1;
@@ -405,10 +414,6 @@ impl SsList {
                 }
             }
             self.share_span.push((lo, hi));
-        }
-        self.hist.clear();
-        if history {
-            self.hist.resize(self.nbr.len(), DVec3::ZERO);
         }
     }
 }
