@@ -61,6 +61,21 @@ pub enum RunError {
     },
 }
 
+/// The end-of-run line's list rebuilds: those of this run (a run started `--from` or
+/// resumed carries the earlier ones in its total, which `summary.json` reports).
+fn rebuild_line(session: u64, steps: u64, total: u64) -> String {
+    let every = if session > 0 {
+        format!(", one every {:.0} steps", steps as f64 / session as f64)
+    } else {
+        String::new()
+    };
+    if total > session {
+        format!("{session} list rebuilds in this run{every} ({total} since t = 0)")
+    } else {
+        format!("{session} list rebuilds{every}")
+    }
+}
+
 fn io<E: std::fmt::Display>(what: &str) -> impl FnOnce(E) -> RunError + '_ {
     move |e| RunError::Io(format!("{what}: {e}"))
 }
@@ -772,6 +787,7 @@ impl Runner<'_> {
         let start = Instant::now();
         let mut last_ck = Instant::now();
         let mut session_steps = 0u64;
+        let session_rebuilds_from = self.sim.lists.rebuilds;
         let watch_every = sc.watchdog.every;
         if !self.opts.resume {
             // a last good state exists from the start
@@ -862,15 +878,38 @@ impl Runner<'_> {
         if !self.opts.quiet {
             eprintln!("{}", self.sim.timers.table(wall));
             eprintln!(
-                "{} mobile particles, {} steps in {:.2} s: {:.3e} particle-steps/s on {} thread(s); {} list rebuilds",
+                "{} mobile particles, {} steps in {:.2} s: {:.3e} particle-steps/s on {} thread(s); {}",
                 self.sim.state.n(),
                 session_steps,
                 wall,
                 summary.particle_steps_per_s,
                 summary.threads,
-                self.sim.lists.rebuilds
+                rebuild_line(
+                    self.sim.lists.rebuilds - session_rebuilds_from,
+                    session_steps,
+                    self.sim.lists.rebuilds
+                )
             );
         }
         Ok(summary)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::rebuild_line;
+
+    /// A run from a developed flow reports its own rebuilds, not the flow's total.
+    #[test]
+    fn the_end_line_counts_this_runs_rebuilds() {
+        assert_eq!(
+            rebuild_line(33, 1995, 61400),
+            "33 list rebuilds in this run, one every 60 steps (61400 since t = 0)"
+        );
+        assert_eq!(
+            rebuild_line(40, 4000, 40),
+            "40 list rebuilds, one every 100 steps"
+        );
+        assert_eq!(rebuild_line(0, 10, 0), "0 list rebuilds");
     }
 }
