@@ -33,8 +33,12 @@ pub fn report(scene: &Scene, warnings: &[String]) -> String {
     }
     s += &format!("  estimated memory      {:.0} MB\n", d.memory_bytes / 1e6);
     s += &format!(
-        "  estimated wall time   {:.0} s on 1 thread at {:.0e} particle-steps/s\n",
-        d.wall_time_s, d.assumed_throughput
+        "  estimated wall time   {} on 1 thread, {} on 2 (at {:.1e} and {:.1e} particle-steps/s: \
+         chute25 on a 2-core Xeon; `granlift bench` measures this machine)\n",
+        duration(d.wall_time_s[0]),
+        duration(d.wall_time_s[1]),
+        d.assumed_throughput[0],
+        d.assumed_throughput[1]
     );
     if warnings.is_empty() {
         s += "  no warnings\n";
@@ -44,4 +48,27 @@ pub fn report(scene: &Scene, warnings: &[String]) -> String {
         }
     }
     s
+}
+
+/// A wall time for people: seconds, minutes or hours.
+fn duration(s: f64) -> String {
+    if s < 120.0 {
+        format!("{s:.0} s")
+    } else if s < 7200.0 {
+        format!("{:.0} min", s / 60.0)
+    } else {
+        format!("{:.1} h", s / 3600.0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::duration;
+
+    #[test]
+    fn durations_read_in_seconds_minutes_or_hours() {
+        assert_eq!(duration(42.4), "42 s");
+        assert_eq!(duration(4000.0), "67 min");
+        assert_eq!(duration(5.0 * 3600.0), "5.0 h");
+    }
 }

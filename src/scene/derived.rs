@@ -248,23 +248,32 @@ pub struct Derived {
     pub steps: u64,
     pub h_c: Option<f64>,
     pub memory_bytes: f64,
-    /// Wall time at an assumed throughput [s].
-    pub wall_time_s: f64,
-    pub assumed_throughput: f64,
+    /// Wall time at the assumed throughputs on 1 and 2 threads [s].
+    pub wall_time_s: [f64; 2],
+    pub assumed_throughput: [f64; 2],
 }
 
-/// Particle-steps per second per thread assumed by the wall-time estimate (measured on the
-/// developed chute25 flow, 1 thread; see README).
-pub const ASSUMED_THROUGHPUT: f64 = 1.0e7;
+/// Particle-steps per second assumed by the wall-time estimate on 1 and 2 threads: the
+/// developed chute25 flow on this project's 2-core Xeon VM at the 1 mm skin, 2026-12-14
+/// (`granlift bench scenes/chute25.ron --from RUN`; README, Performance).
+pub const ASSUMED_THROUGHPUT: [f64; 2] = [1.6e7, 2.7e7];
+
+/// Peak resident memory = `MEMORY_FIXED` + `MEMORY_PER_PARTICLE` × mobile particles [B]:
+/// a fit to the measured peak RSS of the chute scenes at the 1 mm skin (25, 69, 258 and
+/// 825 MB at 16k, 64k, 256k and 1M particles; README, Performance). Per particle: the state
+/// (x, v, ω, f, τ, x_ref and the rest, ~170 B), the list (4.3 entries of index, owner and
+/// ξ, 32 B each, twice: the previous rows are kept for the carry of the histories), the
+/// build's row buffers, the cross shares, the sort and permutation buffers, the ECS world.
+const MEMORY_FIXED: f64 = 12e6;
+const MEMORY_PER_PARTICLE: f64 = 800.0;
 
 /// Compute the numbers of `granlift check`.
 pub fn derive(scene: &Scene) -> Derived {
     let model = resolve(scene);
     let (mobile, glued) = counts(scene, &model.species);
     let steps = model.total_steps;
-    // per mobile particle: x, v, ω, f, τ, x_ref (6 × 24 B), id/species/radius (~16 B), about
-    // 8 list entries (4 B index + 24 B history) and cell/sort buffers (~16 B)
-    let memory_bytes = mobile as f64 * (6.0 * 24.0 + 16.0 + 8.0 * 28.0 + 16.0) + 50e6;
+    let memory_bytes = MEMORY_FIXED + MEMORY_PER_PARTICLE * mobile as f64;
+    let particle_steps = mobile.max(1) as f64 * steps as f64;
     Derived {
         mobile,
         glued,
@@ -273,7 +282,7 @@ pub fn derive(scene: &Scene) -> Derived {
         steps,
         h_c: estimated_h_c(scene, &model.species),
         memory_bytes,
-        wall_time_s: mobile.max(1) as f64 * steps as f64 / ASSUMED_THROUGHPUT,
+        wall_time_s: ASSUMED_THROUGHPUT.map(|r| particle_steps / r),
         assumed_throughput: ASSUMED_THROUGHPUT,
     }
 }
