@@ -1,5 +1,5 @@
-//! The `run` command end to end: the quick scene's smoke run and its profile snapshot,
-//! determinism (same seed → bit-identical thermo.csv; 1 and 2 threads alike).
+//! The `run` command end to end: the quick scene's smoke run, its profile snapshot and its
+//! figures (`plot`), determinism (same seed → bit-identical thermo.csv; 1 and 2 threads alike).
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -90,6 +90,35 @@ fn quick_scene_smoke_run_and_profile_snapshot() {
     insta::with_settings!({snapshot_path => "../snapshots", prepend_module_to_snapshot => false}, {
         insta::assert_snapshot!("quick_profiles", rows);
     });
+    // `plot` draws the run's figures (Fig. 5 from the profiles, Fig. 11 from the probe) and
+    // names them; a folder without outputs is an error that says what is missing
+    let o = Command::new(bin())
+        .args(["plot"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let listed = String::from_utf8_lossy(&o.stdout).to_string();
+    for f in ["fig5a_pressure.svg", "fig11_pressure_histogram"] {
+        assert!(listed.contains(f), "{f} in {listed}");
+    }
+    for line in listed.lines() {
+        let svg = std::fs::read_to_string(line).unwrap();
+        assert!(
+            svg.starts_with("<svg") && svg.contains("</svg>"),
+            "{line} is an SVG"
+        );
+    }
+    let empty = tmp("plot-empty");
+    std::fs::create_dir_all(&empty).unwrap();
+    let o = Command::new(bin())
+        .args(["plot"])
+        .arg(&empty)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("nothing to plot"));
+    let _ = std::fs::remove_dir_all(&empty);
     let _ = std::fs::remove_dir_all(&out);
 }
 

@@ -688,5 +688,13 @@ pub fn plot_run(dir: &Path) -> Result<Vec<String>, String> {
             files.push(file);
         }
     }
+    if files.is_empty() {
+        return Err(format!(
+            "nothing to plot in {}: it has no profiles.csv with its scene.ron (Figs. 5, 6) and no \
+             probe.csv (Fig. 11); a run writes them when it ends or is interrupted after its \
+             averaging window opened (the scene's probes and `output.profiles.start`)",
+            dir.display()
+        ));
+    }
     Ok(files)
 }
