@@ -264,6 +264,27 @@ pub fn for_each_mut<T: Send, F: Fn(usize, &mut T) + Sync>(parallel: bool, v: &mu
     });
 }
 
+/// `part` over each thread's share of `0..n` (on the team when `parallel`), the parts'
+/// results combined with `merge` in the order they finish: only for reductions whose result
+/// does not depend on that order or on the split (minima, maxima, counts).
+pub fn reduce<T: Send, P: Fn(Range<usize>) -> T + Sync, M: Fn(T, T) -> T + Sync>(
+    parallel: bool,
+    n: usize,
+    init: T,
+    part: P,
+    merge: M,
+) -> T {
+    let acc = std::sync::Mutex::new(Some(init));
+    run_if(parallel, &|tid, m| {
+        let r = part(share(tid, m, n));
+        let mut a = acc.lock().unwrap_or_else(|e| e.into_inner());
+        *a = a.take().map(|a| merge(a, r));
+    });
+    acc.into_inner()
+        .unwrap_or_else(|e| e.into_inner())
+        .expect("every part merged")
+}
+
 /// The contiguous share of `items` that thread `tid` of `n` takes.
 #[inline]
 pub fn share(tid: usize, n: usize, items: usize) -> Range<usize> {
@@ -485,6 +506,26 @@ mod tests {
                         "{n} threads, {len}"
                     );
                 }
+            });
+        }
+    }
+
+    /// A maximum and a count over the team equal the serial ones, on any team size.
+    #[test]
+    fn reduce_gives_the_serial_maximum_and_count() {
+        let v: Vec<f64> = (0..10_007).map(|k| ((k * 7919) % 10_007) as f64).collect();
+        for n in [1, 2, 3] {
+            pool(n).install(|| {
+                let max = reduce(
+                    true,
+                    v.len(),
+                    f64::NEG_INFINITY,
+                    |r| v[r].iter().copied().fold(f64::NEG_INFINITY, f64::max),
+                    f64::max,
+                );
+                assert_eq!(max, 10_006.0);
+                let count = reduce(true, v.len(), 0usize, |r| r.len(), |a, b| a + b);
+                assert_eq!(count, v.len());
             });
         }
     }

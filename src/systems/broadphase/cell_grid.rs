@@ -75,11 +75,7 @@ impl CellGrid {
     pub fn resize(&mut self, x: &[DVec3], lx: f64, lz: f64, cut: f64, max_layers: usize) {
         let nx = ((lx / cut).floor() as usize).max(1);
         let nz = ((lz / cut).floor() as usize).max(1);
-        let (mut ymin, mut ymax) = (f64::INFINITY, f64::NEG_INFINITY);
-        for p in x {
-            ymin = ymin.min(p.y);
-            ymax = ymax.max(p.y);
-        }
+        let (mut ymin, mut ymax) = super::y_range(x);
         if !ymin.is_finite() {
             ymin = 0.0;
             ymax = 0.0;

@@ -23,6 +23,23 @@ use history_stash::{HistoryStash, WALL_KEY};
 use large::{ExtraPair, WallPair, build_extra, build_walls};
 use pair_list::{J_MASK, SsList, shift_table};
 
+/// Smallest and largest y of `x` (∞, −∞ when empty), on the team for many points.
+pub fn y_range(x: &[DVec3]) -> (f64, f64) {
+    let range = |r: std::ops::Range<usize>| {
+        x[r].iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                (lo.min(p.y), hi.max(p.y))
+            })
+    };
+    team::reduce(
+        x.len() >= pair_list::PARALLEL_ROWS && team::threads() > 1,
+        x.len(),
+        (f64::INFINITY, f64::NEG_INFINITY),
+        range,
+        |a, b| (a.0.min(b.0), a.1.max(b.1)),
+    )
+}
+
 /// The mean u_x profile measured at a list build: values at bin centres y0 + (k + ½) dy,
 /// linear in between, constant beyond; `g` its largest slope [1/s].
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -36,11 +53,7 @@ pub struct AdvectProfile {
 impl AdvectProfile {
     /// Measure the profile of the mobile particles in bins of `dy`.
     pub fn measure(st: &State, dy: f64) -> AdvectProfile {
-        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-        for p in &st.x {
-            lo = lo.min(p.y);
-            hi = hi.max(p.y);
-        }
+        let (lo, hi) = y_range(&st.x);
         if !lo.is_finite() {
             return AdvectProfile {
                 y0: 0.0,
@@ -386,7 +399,9 @@ impl Lists {
         self.grid
             .sort(&st.x[..ns], &mut self.perm, &mut self.counts);
         st.permute_small(&self.perm, &mut self.scratch);
-        st.x_ref.clone_from(&st.x);
+        let State { x, x_ref, .. } = st;
+        x_ref.resize(x.len(), DVec3::ZERO);
+        team::for_each_mut(rows_threads(ns) > 1, x_ref, |a, r| *r = x[a]);
         self.build_lists_sorted(st, model, true);
     }
 
@@ -452,8 +467,17 @@ impl Lists {
         );
         self.mark_near(st, model);
         self.common = DVec3::ZERO;
-        self.c_max = (0..st.n()).map(|a| st.radius[a]).fold(0.0, f64::max)
-            + st.radius[..st.n_small].iter().copied().fold(0.0, f64::max);
+        let radius = &st.radius;
+        let max_radius = |n: usize| {
+            team::reduce(
+                rows_threads(n) > 1,
+                n,
+                0.0,
+                |r| radius[r].iter().copied().fold(0.0, f64::max),
+                f64::max,
+            )
+        };
+        self.c_max = max_radius(st.n()) + max_radius(st.n_small);
         self.u_adv.resize(st.n(), 0.0);
         match &self.advect {
             Some(prof) => {

@@ -328,9 +328,10 @@ impl SsList {
             part.offset = total;
             total += part.nbr.len();
         }
-        self.nbr.clear();
+        // every place is written by the placement below: only a grown tail is zeroed here
+        self.nbr.truncate(total);
         self.nbr.resize(total, 0);
-        self.owner.clear();
+        self.owner.truncate(total);
         self.owner.resize(total, 0);
         // ξ: sized here (only a grown tail is written), zeroed by each thread for its rows
         // in the placement below
@@ -394,27 +395,38 @@ impl SsList {
             self.cross_start[i + 1] =
                 self.cross_start[i] + (self.start[i + 1] - self.start[i] - self.nin[i]);
         }
-        // one share buffer per block, large enough for all its cross entries
+        // one share buffer per block, large enough for all its cross entries, and the span
+        // of its partners (blocks shared by the threads)
         let nblocks = self.n_blocks();
         self.shares.resize_with(nblocks, Padded::default);
         self.shares.truncate(nblocks);
-        self.share_span.clear();
-        for b in 0..nblocks {
-            let (i0, i1) = self.block(b);
-            let sh = &mut self.shares[b].0;
-            sh.clear();
-            sh.reserve((self.cross_start[i1] - self.cross_start[i0]) as usize);
-            let (mut lo, mut hi) = (u32::MAX, 0);
-            for i in i0..i1 {
-                for &e in
-                    &self.nbr[(self.start[i] + self.nin[i]) as usize..self.start[i + 1] as usize]
-                {
-                    lo = lo.min(e & J_MASK);
-                    hi = hi.max((e & J_MASK) + 1);
+        self.share_span.resize(nblocks, (0, 0));
+        let (shp, spp) = (
+            SharedMut::new(&mut self.shares),
+            SharedMut::new(&mut self.share_span),
+        );
+        let (start, nin, nbr, cross) = (&self.start, &self.nin, &self.nbr, &self.cross_start);
+        let bounds = &self.block_start;
+        let spans = |tid: usize, m: usize| {
+            let r = team::share(tid, m, nblocks);
+            // SAFETY: blocks r are this thread's alone.
+            let (sh, sp) = unsafe { (shp.slice(r.start, r.end), spp.slice(r.start, r.end)) };
+            for (k, b) in r.enumerate() {
+                let (i0, i1) = (bounds[b] as usize, bounds[b + 1] as usize);
+                let buf = &mut sh[k].0;
+                buf.clear();
+                buf.reserve((cross[i1] - cross[i0]) as usize);
+                let (mut lo, mut hi) = (u32::MAX, 0);
+                for i in i0..i1 {
+                    for &e in &nbr[(start[i] + nin[i]) as usize..start[i + 1] as usize] {
+                        lo = lo.min(e & J_MASK);
+                        hi = hi.max((e & J_MASK) + 1);
+                    }
                 }
+                sp[k] = (lo, hi);
             }
-            self.share_span.push((lo, hi));
-        }
+        };
+        team::run_if(nt > 1 && nblocks > 1, &spans);
     }
 }
 
