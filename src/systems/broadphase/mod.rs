@@ -1,6 +1,8 @@
 //! Broadphase: the cell grid, the Verlet lists with a skin and periodic images, the rebuild
 //! test, and the reordering of particles along the cell (Morton) order at every rebuild.
-//! Contact histories survive rebuilds (carried by particle id, [`history_stash`]).
+//! Contact histories survive rebuilds: the small–small ones follow their pairs by slot
+//! through the re-sort ([`history_carry`]), the others (and all of them when the particles
+//! change: insertion, checkpoint restore) go by particle id ([`history_stash`]).
 //!
 //! The lists are workspace: they are a deterministic function of the reference positions
 //! `State::x_ref` (and the particle order at the build), so a checkpoint can rebuild them

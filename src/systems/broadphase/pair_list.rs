@@ -428,9 +428,7 @@ impl SsList {
         };
         team::run_if(nt > 1 && nblocks > 1, &spans);
     }
-}
 
-impl SsList {
     /// Exchange the rows (starts, entries, histories) with `prev`: before a rebuild, so that
     /// the old rows stay readable for [`super::history_carry::carry`] while the new ones are
     /// built in the buffers `prev` held.
