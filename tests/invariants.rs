@@ -213,8 +213,10 @@ proptest! {
 }
 
 prop_compose! {
-    /// A jittered 5 × 5 × 4 stack above the base with random velocities and spins.
-    fn stack()(jitter in proptest::collection::vec((-0.0004..0.0004f64, -0.0004..0.0004f64, -1.0..1.0f64, -0.5..0.5f64, -1.0..1.0f64, -100.0..100.0f64), 100))
+    /// A jittered 5 × 5 × 4 stack above the base with random spins and velocities, all moving
+    /// downhill at 1–2 m/s (so that within 0.02 s every case travels several cells and the
+    /// re-sorts permute the particles, however the inputs shrink).
+    fn stack()(jitter in proptest::collection::vec((-0.0004..0.0004f64, -0.0004..0.0004f64, 1.0..2.0f64, -0.5..0.5f64, -1.0..1.0f64, -100.0..100.0f64), 100))
                -> Vec<P9> {
         jitter.iter().enumerate().map(|(k, &(dx, dz, vx, vy, vz, w))| {
             let (i, j, l) = (k % 5, (k / 5) % 5, k / 25);
