@@ -213,48 +213,101 @@ proptest! {
 }
 
 prop_compose! {
-    /// A jittered 5 × 5 × 4 stack above the base with random spins and velocities, all moving
-    /// downhill at 1–2 m/s (so that within 0.02 s every case travels several cells and the
-    /// re-sorts permute the particles, however the inputs shrink).
-    fn stack()(jitter in proptest::collection::vec((-0.0004..0.0004f64, -0.0004..0.0004f64, 1.0..2.0f64, -0.5..0.5f64, -1.0..1.0f64, -100.0..100.0f64), 100))
+    /// A jittered 5 × 5 × 4 stack above the base with random spins, moving downhill at 1–2
+    /// m/s with a spread of velocities fixed by the particle index (so that within 0.02 s
+    /// every case travels several cells at different speeds and the re-sorts permute the
+    /// particles, however far proptest shrinks the random part).
+    fn stack()(jitter in proptest::collection::vec((-0.0004..0.0004f64, -0.0004..0.0004f64, -0.1..0.1f64, -0.5..0.5f64, -0.1..0.1f64, -100.0..100.0f64), 100))
                -> Vec<P9> {
-        jitter.iter().enumerate().map(|(k, &(dx, dz, vx, vy, vz, w))| {
+        jitter.iter().enumerate().map(|(k, &(dx, dz, dvx, vy, dvz, w))| {
             let (i, j, l) = (k % 5, (k / 5) % 5, k / 25);
+            let vx = 1.0 + 0.9 * ((k * 37) % 11) as f64 / 10.0 + dvx;
+            let vz = 0.5 * (((k * 53) % 7) as f64 - 3.0) / 3.0 + dvz;
             (0.003 + 0.006 * i as f64 + dx, 0.008 + 0.0055 * l as f64, 0.003 + 0.006 * j as f64 + dz, vx, vy, vz, w, -w, 0.5 * w)
         }).collect()
     }
 }
 
+/// Two identical runs of a stack flowing down a 25° rough base (dt 1e-5 s, so the particles
+/// travel several cells and the re-sorts move them), interrupted 40 times by a forced
+/// rebuild: `Lists::rebuild` in one (histories carried by slot), export + rebuild with the
+/// exported histories in the other (carried by id). States and histories must stay
+/// identical to the bit. Returns how many slots the forced re-sorts moved and how many
+/// histories they carried.
+fn carry_by_slot_against_by_id(parts: &[P9], big: bool) -> (usize, usize) {
+    let text = base_scene(parts, big)
+        .replace("dt: 1e-6", "dt: 1e-5")
+        .replace(
+            "Gravity(g: 0.0, theta_deg: 0.0)",
+            "Gravity(g: 9.81, theta_deg: 25.0)",
+        );
+    let (mut a, mut b) = (sim(&text), sim(&text));
+    let (mut moved, mut carried) = (0, 0);
+    for _ in 0..40 {
+        for _ in 0..50 {
+            a.step(false);
+            b.step(false);
+        }
+        let ids = a.state.id.clone();
+        a.lists.rebuild(&mut a.state, &a.model);
+        let h = b.lists.export_history(&b.state);
+        b.lists.rebuild_with_history(&mut b.state, &b.model, &h);
+        moved += ids.iter().zip(&a.state.id).filter(|(p, q)| p != q).count();
+        assert!(a.state == b.state, "states differ after a forced rebuild");
+        let (ha, hb) = (
+            a.lists.export_history(&a.state),
+            b.lists.export_history(&b.state),
+        );
+        carried += ha.len();
+        assert_eq!(ha, hb);
+    }
+    (moved, carried)
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 6, .. ProptestConfig::default() })]
 
-    /// Two identical runs of a stack flowing down a 25° rough base (dt 1e-5 s, so the
-    /// particles travel several cells and the re-sorts move them), interrupted 40 times by a
-    /// forced rebuild: `Lists::rebuild` in one (histories carried by slot), export + rebuild
-    /// with the exported histories in the other (carried by id). States and histories stay
-    /// identical to the bit, and the re-sorts did move particles.
+    /// [`carry_by_slot_against_by_id`] on random stacks, with and without a 12 mm sphere.
+    /// (In some cases the run's own rebuilds keep the order sorted, so that the forced
+    /// re-sorts move nobody; the fixed stack below is one where they do.)
     #[test]
     fn a_rebuild_carries_every_history_by_slot_as_by_id(parts in stack(), big in any::<bool>()) {
-        let text = base_scene(&parts, big)
-            .replace("dt: 1e-6", "dt: 1e-5")
-            .replace("Gravity(g: 0.0, theta_deg: 0.0)", "Gravity(g: 9.81, theta_deg: 25.0)");
-        let (mut a, mut b) = (sim(&text), sim(&text));
-        let (mut moved, mut carried) = (0, 0);
-        for _ in 0..40 {
-            for _ in 0..50 {
-                a.step(false);
-                b.step(false);
-            }
-            let ids = a.state.id.clone();
-            a.lists.rebuild(&mut a.state, &a.model);
-            let h = b.lists.export_history(&b.state);
-            b.lists.rebuild_with_history(&mut b.state, &b.model, &h);
-            moved += ids.iter().zip(&a.state.id).filter(|(p, q)| p != q).count();
-            prop_assert!(a.state == b.state);
-            let (ha, hb) = (a.lists.export_history(&a.state), b.lists.export_history(&b.state));
-            carried += ha.len();
-            prop_assert_eq!(ha, hb);
-        }
-        prop_assert!(moved > 0 && carried > 0, "moved {moved}, carried {carried}");
+        let (_, carried) = carry_by_slot_against_by_id(&parts, big);
+        prop_assert!(carried > 0);
+    }
+}
+
+/// [`carry_by_slot_against_by_id`] on a fixed stack whose forced re-sorts move particles, so
+/// the comparison runs through real permutations.
+#[test]
+fn a_rebuild_carries_histories_through_real_permutations() {
+    let mut seed = 12345u64;
+    let mut next = |lo: f64, hi: f64| {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        lo + (hi - lo) * ((seed >> 11) as f64 / (1u64 << 53) as f64)
+    };
+    let parts: Vec<P9> = (0..100)
+        .map(|k| {
+            let (i, j, l) = (k % 5, (k / 5) % 5, k / 25);
+            let w = next(-100.0, 100.0);
+            (
+                0.003 + 0.006 * i as f64 + next(-0.0004, 0.0004),
+                0.008 + 0.0055 * l as f64,
+                0.003 + 0.006 * j as f64 + next(-0.0004, 0.0004),
+                next(1.0, 2.0),
+                next(-0.5, 0.5),
+                next(-1.0, 1.0),
+                w,
+                -w,
+                0.5 * w,
+            )
+        })
+        .collect();
+    for big in [false, true] {
+        let (moved, carried) = carry_by_slot_against_by_id(&parts, big);
+        eprintln!("big {big}: moved {moved}, carried {carried}");
+        assert!(moved > 0 && carried > 0, "moved {moved}, carried {carried}");
     }
 }
