@@ -148,7 +148,7 @@ impl State {
     pub fn permute_small(&mut self, perm: &[u32], scratch: &mut PermuteScratch) {
         debug_assert_eq!(perm.len(), self.n_small);
         fn apply<T: Copy + Send + Sync>(v: &mut Vec<T>, perm: &[u32], tmp: &mut Vec<T>) {
-            use crate::systems::team::{self, SharedMut};
+            use crate::systems::team;
             let (ns, n) = (perm.len(), v.len());
             assert!(ns <= n);
             tmp.clear();
@@ -157,17 +157,10 @@ impl State {
             for (d, s) in spare[ns..].iter_mut().zip(&v[ns..]) {
                 d.write(*s);
             }
-            let dp = SharedMut::new(&mut spare[..ns]);
             let src = &v[..];
-            let gather = |tid: usize, m: usize| {
-                let r = team::share(tid, m, ns);
-                // SAFETY: thread tid alone writes places r of the scratch buffer.
-                let d = unsafe { dp.slice(r.start, r.end) };
-                for (k, dst) in r.zip(d.iter_mut()) {
-                    dst.write(src[perm[k] as usize]);
-                }
-            };
-            team::run_if(ns >= PARALLEL_PERMUTE, &gather);
+            team::for_each_mut(team::worth(ns), &mut spare[..ns], |k, d| {
+                d.write(src[perm[k] as usize]);
+            });
             // SAFETY: places [0, ns) were written by the gather, [ns, n) by the copy above.
             unsafe { tmp.set_len(n) };
             std::mem::swap(v, tmp);
@@ -221,9 +214,6 @@ impl State {
     }
 }
 
-/// Small particles from which [`State::permute_small`] gathers on the thread team.
-const PARALLEL_PERMUTE: usize = 4096;
-
 /// Reusable buffers for [`State::permute_small`].
 #[derive(Debug, Default)]
 pub struct PermuteScratch {
@@ -261,7 +251,7 @@ mod tests {
     /// row (the second reuses the swapped-in scratch buffers).
     #[test]
     fn permute_small_moves_every_array_alike_on_any_thread_count() {
-        let (ns, nl) = (PARALLEL_PERMUTE + 1000, 2);
+        let (ns, nl) = (crate::systems::team::PARALLEL_MIN + 1000, 2);
         let n = ns + nl;
         let vec3 = |k: usize, s: f64| DVec3::new(k as f64 * s, 1.0 + k as f64, -(k as f64));
         let mut st = State {

@@ -144,6 +144,16 @@ pub fn threads() -> usize {
     rayon::current_num_threads().max(1)
 }
 
+/// Items (particles, list rows) from which a rebuild pass runs on the team rather than on
+/// the calling thread: below it, waking the team costs more than the pass.
+pub const PARALLEL_MIN: usize = 4096;
+
+/// Whether a pass over `items` is worth running on the team: enough items and more than
+/// one thread.
+pub fn worth(items: usize) -> bool {
+    items >= PARALLEL_MIN && threads() > 1
+}
+
 /// [`run`] when `parallel`, else `f(0, 1)` on the calling thread (a pass too small to be
 /// worth waking the team).
 pub fn run_if(parallel: bool, f: &(dyn Fn(usize, usize) + Sync)) {

@@ -8,9 +8,6 @@ use super::counting_sort::counting_sort;
 use crate::systems::team::{self, SharedMut};
 use glam::DVec3;
 
-/// Points from which [`CellGrid::sort`] runs on the step's thread team.
-const PARALLEL_SORT: usize = 4096;
-
 /// Grid geometry and per-cell slot ranges.
 #[derive(Debug, Clone, Default)]
 pub struct CellGrid {
@@ -114,7 +111,7 @@ impl CellGrid {
     /// cells and the sort run on the step's team for many points (same result).
     pub fn sort(&mut self, x: &[DVec3], perm: &mut Vec<u32>, counts: &mut Vec<u32>) {
         let n = x.len();
-        let parallel = n >= PARALLEL_SORT;
+        let parallel = team::worth(n);
         // each point's cell, in the old order
         let mut cell_old = std::mem::take(&mut self.cell_ws);
         cell_old.clear();

@@ -34,7 +34,7 @@ pub fn y_range(x: &[DVec3]) -> (f64, f64) {
             })
     };
     team::reduce(
-        x.len() >= pair_list::PARALLEL_ROWS && team::threads() > 1,
+        team::worth(x.len()),
         x.len(),
         (f64::INFINITY, f64::NEG_INFINITY),
         range,
@@ -290,11 +290,10 @@ impl Lists {
         }
         self.extra_hist.resize(self.extra.len(), DVec3::ZERO);
         self.wall_hist.resize(self.walls.len(), DVec3::ZERO);
-        let n_ids = st.slot_of_id.len();
-        self.stash.finish(n_ids);
         if self.stash.is_empty() {
             return;
         }
+        self.stash.finish(st.slot_of_id.len());
         let ss = &mut self.ss;
         let (start, nbr, stash) = (&ss.start, &ss.nbr, &self.stash);
         let hp = SharedMut::new(&mut ss.hist);

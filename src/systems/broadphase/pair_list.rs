@@ -80,7 +80,7 @@ struct RowPart {
 }
 
 /// Rows (small particles) below which the list is built on one thread.
-pub const PARALLEL_ROWS: usize = 4096;
+pub const PARALLEL_ROWS: usize = team::PARALLEL_MIN;
 
 /// What the row search reads.
 struct Geo<'a> {
@@ -335,9 +335,9 @@ impl SsList {
         self.owner.resize(total, 0);
         // ξ: sized here (only a grown tail is written), zeroed by each thread for its rows
         // in the placement below
-        self.hist.truncate(if history { total } else { 0 });
-        self.hist
-            .resize(if history { total } else { 0 }, DVec3::ZERO);
+        let hist_len = if history { total } else { 0 };
+        self.hist.truncate(hist_len);
+        self.hist.resize(hist_len, DVec3::ZERO);
         let (ep, op, hp) = (
             SharedMut::new(&mut self.nbr),
             SharedMut::new(&mut self.owner),
