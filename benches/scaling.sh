@@ -28,7 +28,7 @@ cargo build --release --quiet
 BIN=target/release/granlift
 WORK=benches/lammps/work
 if [ "${LAMMPS:-0}" = 1 ]; then
-    command -v lmp >/dev/null || { echo "LAMMPS not found: sudo apt-get install lammps" >&2; exit 2; }
+    command -v lmp >/dev/null || { echo "LAMMPS (lmp) not found: install Debian's package lammps (apt-get install lammps, as root), which has GRANULAR and MPI" >&2; exit 2; }
     mkdir -p "$WORK"
     "$BIN" export-lammps scenes/chute25.ron "$STATE" "$WORK/chute25.data"
 fi

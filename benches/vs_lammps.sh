@@ -21,7 +21,7 @@ WORK=benches/lammps/work
 mkdir -p "$WORK"
 cargo build --release --quiet
 BIN=target/release/granlift
-command -v lmp >/dev/null || { echo "LAMMPS not found: sudo apt-get install lammps" >&2; exit 2; }
+command -v lmp >/dev/null || { echo "LAMMPS (lmp) not found: install Debian's package lammps (apt-get install lammps, as root), which has GRANULAR and MPI" >&2; exit 2; }
 if [ ! -e "$STATE" ] || { [ -d "$STATE" ] && [ ! -e "$STATE/checkpoint.bin" ]; }; then
     echo "no developed state at $STATE: developing one (8 s of flow)" >&2
     "$BIN" run scenes/chute25.ron --out runs/chute25_bench_state --duration 8.0 --quiet
