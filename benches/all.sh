@@ -21,12 +21,9 @@ PAIRS=${2:-6}
 LOG=${LOG:-benches/all.log}
 cargo build --release --quiet
 BIN=target/release/granlift
-command -v lmp >/dev/null || { echo "LAMMPS (lmp) not found: install Debian's package lammps (apt-get install lammps, as root), which has GRANULAR and MPI" >&2; exit 2; }
-if [ ! -e "$STATE" ] || { [ -d "$STATE" ] && [ ! -e "$STATE/checkpoint.bin" ]; }; then
-    echo "no developed state at $STATE: developing one (8 s of flow, as benches/vs_lammps.sh does)" >&2
-    "$BIN" run scenes/chute25.ron --out runs/chute25_bench_state --duration 8.0 --quiet
-    STATE=runs/chute25_bench_state
-fi
+. benches/common.sh
+need_lammps
+STATE=$(developed_state "$STATE")
 rate() { python3 -c 'import json,sys; print(json.load(sys.stdin)["particle_steps_per_s"])'; }
 {
     echo "== $(date -u '+%Y-%m-%d %H:%M UTC'), granlift $(git rev-parse --short HEAD 2>/dev/null || echo '?'), $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs), $(nproc) cores, state $STATE"

@@ -7,7 +7,8 @@
 #   benches/scaling.sh [CHUTE25_RUN_DIR] [STEPS] [THREADS...]
 #
 # The run folder must hold checkpoint.bin and scene.ron of a developed chute25 run (a finished
-# or interrupted `granlift run scenes/chute25.ron`, default runs/chute25).
+# or interrupted `granlift run scenes/chute25.ron`, default runs/chute25); without one, an 8 s
+# flow is developed first, as benches/vs_lammps.sh does.
 #
 # STEPS is the number of timed steps at 1M; a scene with 1/k as many tiles per side runs k
 # times as many (16k: 8 x STEPS), so that every size takes a similar time.
@@ -26,9 +27,11 @@ shift 2 || true
 THREADS=${*:-1 2}
 cargo build --release --quiet
 BIN=target/release/granlift
+. benches/common.sh
+STATE=$(developed_state "$STATE")
 WORK=benches/lammps/work
 if [ "${LAMMPS:-0}" = 1 ]; then
-    command -v lmp >/dev/null || { echo "LAMMPS (lmp) not found: install Debian's package lammps (apt-get install lammps, as root), which has GRANULAR and MPI" >&2; exit 2; }
+    need_lammps
     mkdir -p "$WORK"
     "$BIN" export-lammps scenes/chute25.ron "$STATE" "$WORK/chute25.data"
 fi

@@ -21,12 +21,9 @@ WORK=benches/lammps/work
 mkdir -p "$WORK"
 cargo build --release --quiet
 BIN=target/release/granlift
-command -v lmp >/dev/null || { echo "LAMMPS (lmp) not found: install Debian's package lammps (apt-get install lammps, as root), which has GRANULAR and MPI" >&2; exit 2; }
-if [ ! -e "$STATE" ] || { [ -d "$STATE" ] && [ ! -e "$STATE/checkpoint.bin" ]; }; then
-    echo "no developed state at $STATE: developing one (8 s of flow)" >&2
-    "$BIN" run scenes/chute25.ron --out runs/chute25_bench_state --duration 8.0 --quiet
-    STATE=runs/chute25_bench_state
-fi
+. benches/common.sh
+need_lammps
+STATE=$(developed_state "$STATE")
 "$BIN" export-lammps scenes/chute25.ron "$STATE" "$WORK/chute25.data"
 N=16000
 # the same Verlet skin in both codes: the scene's (LAMMPS_SKIN=... overrides LAMMPS' alone, to
