@@ -10,7 +10,7 @@ need_lammps() {
 
 # Print the developed chute25 state to start from: $1 if it holds one (a run folder with
 # checkpoint.bin, or a checkpoint file), else an 8 s flow developed now into
-# runs/chute25_bench_state (about 15 min on 2 cores).
+# runs/chute25_bench_state (about 8 min on 2 cores).
 developed_state() {
     local state=$1
     if [ ! -e "$state" ] || { [ -d "$state" ] && [ ! -e "$state/checkpoint.bin" ]; }; then

@@ -10,7 +10,7 @@
 #
 # The state defaults to runs/chute25 (a finished or interrupted `granlift run
 # scenes/chute25.ron`); without one, a developed state is made first (--warmup-from-scratch:
-# 8 s of flow, about 30 min on 2 cores). Needs: cargo, and `apt-get install lammps` (Debian's
+# 8 s of flow, about 8 min on 2 cores). Needs: cargo, and `apt-get install lammps` (Debian's
 # package has GRANULAR and MPI).
 set -euo pipefail
 cd "$(dirname "$0")/.."
