@@ -8,12 +8,13 @@
 #
 # The run folder holds a developed chute25 flow (checkpoint.bin and scene.ron): a finished or
 # interrupted `granlift run scenes/chute25.ron` (default runs/chute25), or a sweep's developed
-# flow (runs/cache/dev_*). PAIRS (default 6) adjacent pairs of `bench --threads 1` and
+# flow (runs/cache/dev_*); without one at the default, the 8 s flow of benches/vs_lammps.sh
+# (benches/common.sh). PAIRS (default 6) adjacent pairs of `bench --threads 1` and
 # `--threads 2` runs give the speed-up: their median, because this VM's speed drifts by ±15 %
 # within minutes and adjacent runs see the same drift. The log goes to $LOG (default
 # benches/all.log, not committed). SPEED_ERROR=0 skips the speed-vs-error report (about 8 min;
-# it rewrites docs/speed-vs-error.md and .svg). Needs `apt-get install lammps`. About 45 min
-# on 2 cores.
+# it rewrites docs/speed-vs-error.md and .svg). Needs `apt-get install lammps`. About 36 min
+# on 2 cores (2026-12-15), plus 8 min when the default state must be developed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 STATE=${1:-runs/chute25}
@@ -23,7 +24,7 @@ cargo build --release --quiet
 BIN=target/release/granlift
 . benches/common.sh
 need_lammps
-STATE=$(developed_state "$STATE")
+STATE=$(developed_state "$STATE") || exit $?
 rate() { python3 -c 'import json,sys; print(json.load(sys.stdin)["particle_steps_per_s"])'; }
 {
     echo "== $(date -u '+%Y-%m-%d %H:%M UTC'), granlift $(git rev-parse --short HEAD 2>/dev/null || echo '?'), $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs), $(nproc) cores, state $STATE"
@@ -36,8 +37,8 @@ rate() { python3 -c 'import json,sys; print(json.load(sys.stdin)["particle_steps
     echo "== 1 -> 2 threads, $PAIRS adjacent pairs of bench scenes/chute25.ron --from $STATE --steps 3000"
     ratios=""
     for i in $(seq "$PAIRS"); do
-        one=$("$BIN" bench scenes/chute25.ron --from "$STATE" --steps 3000 --threads 1 --json 2>/dev/null | rate)
-        two=$("$BIN" bench scenes/chute25.ron --from "$STATE" --steps 3000 --threads 2 --json 2>/dev/null | rate)
+        one=$("$BIN" bench scenes/chute25.ron --from "$STATE" --steps 3000 --threads 1 --json 2> >(grep -v "^note:" >&2) | rate)
+        two=$("$BIN" bench scenes/chute25.ron --from "$STATE" --steps 3000 --threads 2 --json 2> >(grep -v "^note:" >&2) | rate)
         r=$(python3 -c "print('%.3f' % ($two / $one))")
         printf "pair %d: 1 thread %.4e, 2 threads %.4e, speed-up %s\n" "$i" "$one" "$two" "$r"
         ratios="$ratios $r"

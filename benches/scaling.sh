@@ -7,8 +7,8 @@
 #   benches/scaling.sh [CHUTE25_RUN_DIR] [STEPS] [THREADS...]
 #
 # The run folder must hold checkpoint.bin and scene.ron of a developed chute25 run (a finished
-# or interrupted `granlift run scenes/chute25.ron`, default runs/chute25); without one, an 8 s
-# flow is developed first, as benches/vs_lammps.sh does.
+# or interrupted `granlift run scenes/chute25.ron`, default runs/chute25); without one at the
+# default, the 8 s flow of benches/vs_lammps.sh (benches/common.sh).
 #
 # STEPS is the number of timed steps at 1M; a scene with 1/k as many tiles per side runs k
 # times as many (16k: 8 x STEPS), so that every size takes a similar time.
@@ -28,7 +28,7 @@ THREADS=${*:-1 2}
 cargo build --release --quiet
 BIN=target/release/granlift
 . benches/common.sh
-STATE=$(developed_state "$STATE")
+STATE=$(developed_state "$STATE") || exit $?
 WORK=benches/lammps/work
 if [ "${LAMMPS:-0}" = 1 ]; then
     need_lammps

@@ -9,8 +9,9 @@
 # minutes, and alternating runs see the same drift.
 #
 # The state defaults to runs/chute25 (a finished or interrupted `granlift run
-# scenes/chute25.ron`); without one, a developed state is made first (--warmup-from-scratch:
-# 8 s of flow, about 8 min on 2 cores). Needs: cargo, and `apt-get install lammps` (Debian's
+# scenes/chute25.ron`); without one there, the 8 s flow of runs/chute25_bench_state is used,
+# developed first when it is missing (about 8 min on 2 cores). A path given that holds no
+# state is an error (benches/common.sh). Needs: cargo, and `apt-get install lammps` (Debian's
 # package has GRANULAR and MPI).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -23,7 +24,7 @@ cargo build --release --quiet
 BIN=target/release/granlift
 . benches/common.sh
 need_lammps
-STATE=$(developed_state "$STATE")
+STATE=$(developed_state "$STATE") || exit $?
 "$BIN" export-lammps scenes/chute25.ron "$STATE" "$WORK/chute25.data"
 N=16000
 # the same Verlet skin in both codes: the scene's (LAMMPS_SKIN=... overrides LAMMPS' alone, to
