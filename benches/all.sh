@@ -31,14 +31,14 @@ rate() { python3 -c 'import json,sys; print(json.load(sys.stdin)["particle_steps
     echo "== granlift against LAMMPS on chute25: benches/vs_lammps.sh $STATE 3000 3"
     benches/vs_lammps.sh "$STATE" 3000 3
     for t in 1 2; do
-        echo "== breakdown, $t thread(s): granlift bench scenes/chute25.ron --from $STATE --steps 3000 --threads $t"
-        "$BIN" bench scenes/chute25.ron --from "$STATE" --steps 3000 --threads "$t"
+        echo "== breakdown, $t thread(s): granlift bench scenes/chute25.ron --from $STATE --warmup 0.003 --steps 3000 --threads $t"
+        "$BIN" bench scenes/chute25.ron --from "$STATE" --warmup 0.003 --steps 3000 --threads "$t"
     done
-    echo "== 1 -> 2 threads, $PAIRS adjacent pairs of bench scenes/chute25.ron --from $STATE --steps 3000"
+    echo "== 1 -> 2 threads, $PAIRS adjacent pairs of bench scenes/chute25.ron --from $STATE --warmup 0.003 --steps 3000"
     ratios=""
     for i in $(seq "$PAIRS"); do
-        one=$("$BIN" bench scenes/chute25.ron --from "$STATE" --steps 3000 --threads 1 --json 2> >(grep -v "^note:" >&2) | rate)
-        two=$("$BIN" bench scenes/chute25.ron --from "$STATE" --steps 3000 --threads 2 --json 2> >(grep -v "^note:" >&2) | rate)
+        one=$("$BIN" bench scenes/chute25.ron --from "$STATE" --warmup 0.003 --steps 3000 --threads 1 --json 2> >(grep -v "^note:" >&2) | rate)
+        two=$("$BIN" bench scenes/chute25.ron --from "$STATE" --warmup 0.003 --steps 3000 --threads 2 --json 2> >(grep -v "^note:" >&2) | rate)
         r=$(python3 -c "print('%.3f' % ($two / $one))")
         printf "pair %d: 1 thread %.4e, 2 threads %.4e, speed-up %s\n" "$i" "$one" "$two" "$r"
         ratios="$ratios $r"

@@ -6,7 +6,10 @@
 #
 # Each throughput is measured REPEATS times (default 3), granlift and LAMMPS alternating, and
 # the medians are compared: on a shared VM the speed of either code drifts by ±15 % within
-# minutes, and alternating runs see the same drift.
+# minutes, and alternating runs see the same drift. Both codes first run WARM (default 300)
+# untimed steps from the state (granlift `bench --warmup`, LAMMPS `-var warm`): on this VM the
+# first ~100 steps on two cores can run up to 1.7x slower per step than the rest (the second vCPU
+# waking up), which cost cold two-thread runs of 3000 steps 2-11 %.
 #
 # The state defaults to runs/chute25 (a finished or interrupted `granlift run
 # scenes/chute25.ron`); without one there, the 8 s flow of runs/chute25_bench_state is used,
@@ -18,6 +21,8 @@ cd "$(dirname "$0")/.."
 STATE=${1:-runs/chute25}
 STEPS=${2:-3000}
 REPEATS=${3:-3}
+# untimed steps both codes run first (WARM=0: time from the first step); chute25's dt is 1e-5 s
+WARM=${WARM:-300}
 WORK=benches/lammps/work
 mkdir -p "$WORK"
 cargo build --release --quiet
@@ -32,14 +37,14 @@ N=16000
 SKIN=$(sed -n 's/.*Neighbour(skin: *\([0-9.eE+-]*\).*/\1/p' scenes/chute25.ron | head -1)
 LSKIN=${LAMMPS_SKIN:-$SKIN}
 echo "skin: granlift $SKIN m, LAMMPS $LSKIN m"
-echo "machine: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs), $(nproc) cores; $STEPS steps from $STATE"
-gl() { "$BIN" bench scenes/chute25.ron --from "$STATE" --steps "$STEPS" --threads "$1" --json 2>/dev/null | python3 -c 'import json,sys; print(json.load(sys.stdin)["particle_steps_per_s"])'; }
+echo "machine: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs), $(nproc) cores; $STEPS timed steps after $WARM untimed ones, from $STATE"
+gl() { "$BIN" bench scenes/chute25.ron --from "$STATE" --warmup "$(python3 -c "print($WARM * 1e-5)")" --steps "$STEPS" --threads "$1" --json 2>/dev/null | python3 -c 'import json,sys; print(json.load(sys.stdin)["particle_steps_per_s"])'; }
 lm() {
     local np=$1 log="$WORK/log.$1"
     if [ "$np" = 1 ]; then
-        (cd "$WORK" && lmp -in ../chute25.in -var data chute25.data -var steps "$STEPS" -var skin "$LSKIN" -log "log.$np" -screen none)
+        (cd "$WORK" && lmp -in ../chute25.in -var data chute25.data -var steps "$STEPS" -var warm "$WARM" -var skin "$LSKIN" -log "log.$np" -screen none)
     else
-        (cd "$WORK" && mpirun --allow-run-as-root --oversubscribe -np "$np" lmp -in ../chute25.in -var data chute25.data -var steps "$STEPS" -var skin "$LSKIN" -log "log.$np" -screen none)
+        (cd "$WORK" && mpirun --allow-run-as-root --oversubscribe -np "$np" lmp -in ../chute25.in -var data chute25.data -var steps "$STEPS" -var warm "$WARM" -var skin "$LSKIN" -log "log.$np" -screen none)
     fi
     # Loop time of T on P procs for S steps with A atoms
     python3 - "$log" "$N" <<'PY'
