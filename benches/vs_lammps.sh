@@ -9,7 +9,7 @@
 # minutes, and alternating runs see the same drift. Both codes first run WARM (default 300)
 # untimed steps from the state (granlift `bench --warmup`, LAMMPS `-var warm`): on this VM the
 # first ~100 steps on two cores can run up to 1.7x slower per step than the rest (the second vCPU
-# waking up), which cost cold two-thread runs of 3000 steps 2-11 %.
+# waking up), which cost cold two-thread runs of 3000 steps 1-11 %.
 #
 # The state defaults to runs/chute25 (a finished or interrupted `granlift run
 # scenes/chute25.ron`); without one there, the 8 s flow of runs/chute25_bench_state is used,
