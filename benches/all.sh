@@ -13,8 +13,9 @@
 # `--threads 2` runs give the speed-up: their median, because this VM's speed drifts by ±15 %
 # within minutes and adjacent runs see the same drift. The log goes to $LOG (default
 # benches/all.log, not committed). SPEED_ERROR=0 skips the speed-vs-error report (about 8 min;
-# it rewrites docs/speed-vs-error.md and .svg). Needs `apt-get install lammps`. About 36 min
-# on 2 cores (2026-12-15), plus 8 min when the default state must be developed.
+# it rewrites docs/speed-vs-error.md and .svg). Needs `apt-get install lammps`. About 14 min
+# on 2 cores (2026-12-15; 8 with SPEED_ERROR=0), plus 8 min when the default state must be
+# developed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 STATE=${1:-runs/chute25}
