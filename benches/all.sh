@@ -26,7 +26,6 @@ BIN=target/release/granlift
 . benches/common.sh
 need_lammps
 STATE=$(developed_state "$STATE") || exit $?
-rate() { python3 -c 'import json,sys; print(json.load(sys.stdin)["particle_steps_per_s"])'; }
 {
     echo "== $(date -u '+%Y-%m-%d %H:%M UTC'), granlift $(git rev-parse --short HEAD 2>/dev/null || echo '?'), $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs), $(nproc) cores, state $STATE"
     echo "== granlift against LAMMPS on chute25: benches/vs_lammps.sh $STATE 3000 3"

@@ -1,6 +1,11 @@
 # Shared by the bench scripts (sourced, not run): BIN must be set to the granlift binary.
 # Paths are relative to the repository root (the scripts cd there first).
 
+# The particle-steps/s of a `granlift bench --json` object read from stdin.
+rate() {
+    python3 -c 'import json,sys; print(json.load(sys.stdin)["particle_steps_per_s"])'
+}
+
 # Exit with a clear message when LAMMPS is not installed.
 need_lammps() {
     command -v lmp >/dev/null || {

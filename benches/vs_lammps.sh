@@ -38,7 +38,7 @@ SKIN=$(sed -n 's/.*Neighbour(skin: *\([0-9.eE+-]*\).*/\1/p' scenes/chute25.ron |
 LSKIN=${LAMMPS_SKIN:-$SKIN}
 echo "skin: granlift $SKIN m, LAMMPS $LSKIN m"
 echo "machine: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs), $(nproc) cores; $STEPS timed steps after $WARM untimed ones, from $STATE"
-gl() { "$BIN" bench scenes/chute25.ron --from "$STATE" --warmup "$(python3 -c "print($WARM * 1e-5)")" --steps "$STEPS" --threads "$1" --json 2>/dev/null | python3 -c 'import json,sys; print(json.load(sys.stdin)["particle_steps_per_s"])'; }
+gl() { "$BIN" bench scenes/chute25.ron --from "$STATE" --warmup "$(python3 -c "print($WARM * 1e-5)")" --steps "$STEPS" --threads "$1" --json 2>/dev/null | rate; }
 lm() {
     local np=$1 log="$WORK/log.$1"
     if [ "$np" = 1 ]; then

@@ -123,9 +123,9 @@ impl Accum {
     }
 }
 
-/// Threads for a pass over `rows` list rows: the team from [`pair_list::PARALLEL_ROWS`] on.
+/// Threads for a pass over `rows` list rows: the team when it is [`team::worth`] it.
 fn rows_threads(rows: usize) -> usize {
-    if rows >= pair_list::PARALLEL_ROWS {
+    if team::worth(rows) {
         team::threads()
     } else {
         1
@@ -312,7 +312,7 @@ impl Lists {
             }
         };
         if rows {
-            team::run_if(rows_threads(ns) > 1, &look);
+            team::run_if(team::worth(ns), &look);
         }
         for (e, h) in self.extra.iter().zip(self.extra_hist.iter_mut()) {
             let partner = if e.glued {
@@ -344,7 +344,7 @@ impl Lists {
             self.ss.swap_rows(&mut self.prev);
         }
         let (lx, lz) = (model.lx, model.lz);
-        team::for_each_mut(rows_threads(ns) > 1, &mut st.x, |_, p| {
+        team::for_each_mut(team::worth(ns), &mut st.x, |_, p| {
             *p = wrap_point(*p, lx, lz)
         });
         self.build_from_current(st, model);
@@ -356,7 +356,7 @@ impl Lists {
                 &ss.start,
                 &ss.nbr,
                 &mut ss.hist,
-                rows_threads(ns) > 1,
+                team::worth(ns),
             );
         }
         self.restore_histories(st, !by_slot);
@@ -402,7 +402,7 @@ impl Lists {
         st.permute_small(&self.perm, &mut self.scratch);
         let State { x, x_ref, .. } = st;
         x_ref.resize(x.len(), DVec3::ZERO);
-        team::for_each_mut(rows_threads(ns) > 1, x_ref, |a, r| *r = x[a]);
+        team::for_each_mut(team::worth(ns), x_ref, |a, r| *r = x[a]);
         self.build_lists_sorted(st, model, true);
     }
 
@@ -471,7 +471,7 @@ impl Lists {
         let radius = &st.radius;
         let max_radius = |n: usize| {
             team::reduce(
-                rows_threads(n) > 1,
+                team::worth(n),
                 n,
                 0.0,
                 |r| radius[r].iter().copied().fold(0.0, f64::max),
@@ -483,7 +483,7 @@ impl Lists {
         match &self.advect {
             Some(prof) => {
                 let x_ref = &st.x_ref;
-                team::for_each_mut(rows_threads(st.n()) > 1, &mut self.u_adv, |a, u| {
+                team::for_each_mut(team::worth(st.n()), &mut self.u_adv, |a, u| {
                     *u = prof.at(x_ref[a].y)
                 });
             }
@@ -530,7 +530,7 @@ impl Lists {
         }
         let pad = self.margin + self.skin;
         self.near.resize(st.n(), false);
-        team::for_each_mut(rows_threads(st.n()) > 1, &mut self.near, |a, near| {
+        team::for_each_mut(team::worth(st.n()), &mut self.near, |a, near| {
             let y = st.x_ref[a].y;
             let r = st.radius[a];
             *near = !(y - r > hi + pad || y + r < lo - pad);

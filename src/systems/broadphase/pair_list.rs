@@ -79,9 +79,6 @@ struct RowPart {
     offset: usize,
 }
 
-/// Rows (small particles) below which the list is built on one thread.
-pub const PARALLEL_ROWS: usize = team::PARALLEL_MIN;
-
 /// What the row search reads.
 struct Geo<'a> {
     grid: &'a CellGrid,
