@@ -8,8 +8,9 @@
 # the medians are compared: on a shared VM the speed of either code drifts by ±15 % within
 # minutes, and alternating runs see the same drift. Both codes first run WARM (default 300)
 # untimed steps from the state (granlift `bench --warmup`, LAMMPS `-var warm`): on this VM the
-# first ~100 steps on two cores can run up to 1.7x slower per step than the rest (the second vCPU
-# waking up), which cost cold two-thread runs of 3000 steps 1-11 %.
+# first ~100 steps on two cores can run up to 1.7x slower per step than the rest (one core
+# running slower: the threads wait on each other, page faults are 0.4 % of a cold run), which
+# cost cold two-thread runs of 3000 steps 1-11 %.
 #
 # The state defaults to runs/chute25 (a finished or interrupted `granlift run
 # scenes/chute25.ron`); without one there, the 8 s flow of runs/chute25_bench_state is used,
