@@ -30,6 +30,38 @@ impl GluedSet {
     }
 }
 
+/// Centre, velocity and angular velocity of one mobile particle, stored together (72 B):
+/// the contact pass reads all three of each partner, from two cache lines instead of the
+/// three of separate arrays. Against three arrays (README, *Performance*, "x, v, ω in one
+/// record"): 1M particles 1.07–1.09 × the throughput on one thread, 1.06 on two; 256k 1.02;
+/// chute25 (16k) level. Bit-identical: the same arithmetic in the same order.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Kin {
+    pub x: DVec3,
+    pub v: DVec3,
+    pub w: DVec3,
+}
+
+/// What has a centre: a bare position or a particle's [`Kin`].
+pub trait Centre {
+    fn centre(&self) -> DVec3;
+}
+
+impl Centre for DVec3 {
+    #[inline]
+    fn centre(&self) -> DVec3 {
+        *self
+    }
+}
+
+impl Centre for Kin {
+    #[inline]
+    fn centre(&self) -> DVec3 {
+        self.x
+    }
+}
+
 /// Dense state of the mobile particles.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct State {
@@ -39,10 +71,9 @@ pub struct State {
     pub id: Vec<u32>,
     pub species: Vec<u8>,
     pub radius: Vec<f64>,
-    /// Centres [m], continuous between list rebuilds (wrapped into the box at rebuilds).
-    pub x: Vec<DVec3>,
-    pub v: Vec<DVec3>,
-    pub w: Vec<DVec3>,
+    /// Centre [m] (continuous between list rebuilds, wrapped into the box at rebuilds),
+    /// velocity [m/s] and angular velocity [rad/s] of each particle, in one record.
+    pub kin: Vec<Kin>,
     /// Force and torque of the last evaluation (needed by the next velocity-Verlet kick).
     pub f: Vec<DVec3>,
     pub t: Vec<DVec3>,
@@ -58,7 +89,7 @@ pub struct State {
 
 impl State {
     pub fn n(&self) -> usize {
-        self.x.len()
+        self.kin.len()
     }
 
     /// Whether a mobile species is "large": cut out of the cell list and paired with the bed
@@ -101,9 +132,14 @@ impl State {
                 .iter()
                 .map(|m| model.species[m.1 as usize].radius)
                 .collect(),
-            x: mobile.iter().map(|m| m.2).collect(),
-            v: mobile.iter().map(|m| m.3).collect(),
-            w: mobile.iter().map(|m| m.4).collect(),
+            kin: mobile
+                .iter()
+                .map(|m| Kin {
+                    x: m.2,
+                    v: m.3,
+                    w: m.4,
+                })
+                .collect(),
             f: vec![DVec3::ZERO; n],
             t: vec![DVec3::ZERO; n],
             x_ref: mobile.iter().map(|m| m.2).collect(),
@@ -165,9 +201,7 @@ impl State {
             unsafe { tmp.set_len(n) };
             std::mem::swap(v, tmp);
         }
-        apply(&mut self.x, perm, &mut scratch.v3);
-        apply(&mut self.v, perm, &mut scratch.v3);
-        apply(&mut self.w, perm, &mut scratch.v3);
+        apply(&mut self.kin, perm, &mut scratch.kin);
         apply(&mut self.f, perm, &mut scratch.v3);
         apply(&mut self.t, perm, &mut scratch.v3);
         apply(&mut self.radius, perm, &mut scratch.f);
@@ -190,9 +224,9 @@ impl State {
             .without::<&Glued>()
         {
             let s = self.slot_of_id[id.0 as usize] as usize;
-            x.0 = wrap_point(self.x[s], lx, lz);
-            v.0 = self.v[s];
-            w.0 = self.w[s];
+            x.0 = wrap_point(self.kin[s].x, lx, lz);
+            v.0 = self.kin[s].v;
+            w.0 = self.kin[s].w;
             f.0 = self.f[s];
         }
     }
@@ -207,8 +241,8 @@ impl State {
             }
             let s = s as usize;
             let sp = &model.species[self.species[s] as usize];
-            e += 0.5 * sp.mass * self.v[s].length_squared()
-                + 0.5 / sp.inv_inertia * self.w[s].length_squared();
+            e += 0.5 * sp.mass * self.kin[s].v.length_squared()
+                + 0.5 / sp.inv_inertia * self.kin[s].w.length_squared();
         }
         e
     }
@@ -217,6 +251,7 @@ impl State {
 /// Reusable buffers for [`State::permute_small`].
 #[derive(Debug, Default)]
 pub struct PermuteScratch {
+    pub kin: Vec<Kin>,
     pub v3: Vec<DVec3>,
     pub f: Vec<f64>,
     pub u32s: Vec<u32>,
@@ -258,15 +293,19 @@ mod tests {
             id: (0..n as u32).collect(),
             species: (0..n).map(|k| (k % 3) as u8).collect(),
             radius: (0..n).map(|k| k as f64 * 1e-3).collect(),
-            x: (0..n).map(|k| vec3(k, 1.0)).collect(),
-            v: (0..n).map(|k| vec3(k, 2.0)).collect(),
-            w: (0..n).map(|k| vec3(k, 3.0)).collect(),
+            kin: (0..n)
+                .map(|k| Kin {
+                    x: vec3(k, 1.0),
+                    v: vec3(k, 2.0),
+                    w: vec3(k, 3.0),
+                })
+                .collect(),
             f: (0..n).map(|k| vec3(k, 4.0)).collect(),
             t: (0..n).map(|k| vec3(k, 5.0)).collect(),
             n_small: ns,
             ..State::default()
         };
-        st.x_ref.clone_from(&st.x);
+        st.x_ref = st.kin.iter().map(|k| k.x).collect();
         // new slot k takes old slot (11 k + 3) mod ns (11 and ns are coprime)
         assert_ne!(ns % 11, 0);
         let perm: Vec<u32> = (0..ns).map(|k| ((11 * k + 3) % ns) as u32).collect();
@@ -278,9 +317,7 @@ mod tests {
                 want.id[k] = old.id[p];
                 want.species[k] = old.species[p];
                 want.radius[k] = old.radius[p];
-                want.x[k] = old.x[p];
-                want.v[k] = old.v[p];
-                want.w[k] = old.w[p];
+                want.kin[k] = old.kin[p];
                 want.f[k] = old.f[p];
                 want.t[k] = old.t[p];
             }

@@ -71,8 +71,8 @@ fn momentum(s: &granlift::sim::Sim) -> (DVec3, f64) {
     let mut scale = 0.0;
     for a in 0..s.state.n() {
         let m = s.model.species[s.state.species[a] as usize].mass;
-        p += s.state.v[a] * m;
-        scale += m * s.state.v[a].length();
+        p += s.state.kin[a].v * m;
+        scale += m * s.state.kin[a].v.length();
     }
     (p, scale)
 }
@@ -169,7 +169,7 @@ proptest! {
         for a in 0..st.n() {
             for g in 0..st.glued.len() {
                 let rs = st.radius[a] + st.glued.radius[g];
-                let d = st.x[a] - st.glued.x[g];
+                let d = st.kin[a].x - st.glued.x[g];
                 let close = (-1..=1).any(|sx| {
                     (-1..=1).any(|sz| {
                         (d - DVec3::new(sx as f64 * l, 0.0, sz as f64 * l)).length() < rs
@@ -192,7 +192,7 @@ proptest! {
             .collect();
         found.sort_unstable();
         let mut want: Vec<u32> = (0..st.n())
-            .filter(|&a| st.x[a].y > 0.0 && st.x[a].y < st.radius[a])
+            .filter(|&a| st.kin[a].x.y > 0.0 && st.kin[a].x.y < st.radius[a])
             .map(|a| st.id[a])
             .collect();
         want.sort_unstable();

@@ -349,7 +349,7 @@ fn the_watchdog_stops_an_unstable_run_with_a_diagnosis() {
     );
     let (st, _) = state_of(&b);
     assert!(
-        st.x.iter().all(|x| x.is_finite()),
+        st.kin.iter().all(|k| k.x.is_finite()),
         "the kept state is finite"
     );
     let _ = std::fs::remove_dir_all(b);

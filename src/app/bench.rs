@@ -178,7 +178,7 @@ pub fn bench(sim: &mut Sim, steps: u64, ab_prefetch: bool) -> BenchResult {
         neighbours_per_particle: sim.lists.entries_per_particle(n),
         contacts_per_particle: contacts as f64 / samples.max(1) as f64 / n.max(1) as f64,
         start_time_s: t_start,
-        mean_ux_m_s: sim.state.v.iter().map(|v| v.x).sum::<f64>() / n.max(1) as f64,
+        mean_ux_m_s: sim.state.kin.iter().map(|k| k.v.x).sum::<f64>() / n.max(1) as f64,
         breakdown_s: sim.timers.pairs(wall).into_iter().collect(),
         thread_times: crate::output::timing::SECTIONS
             .iter()

@@ -16,7 +16,7 @@ pub fn lammps_data(scene: &Scene, ck_path: &std::path::Path) -> Result<String, S
     let st = &ck.state;
     let n = st.n() + st.glued.len();
     let top = (0..st.n())
-        .map(|a| st.x[a].y + st.radius[a])
+        .map(|a| st.kin[a].x.y + st.radius[a])
         .fold(0.0, f64::max);
     let mut s = String::new();
     let _ = writeln!(
@@ -44,7 +44,7 @@ pub fn lammps_data(scene: &Scene, ck_path: &std::path::Path) -> Result<String, S
         tag += 1;
         let sp = &model.species[st.species[a] as usize];
         let ty = if Some(st.species[a]) == intr { 3 } else { 1 };
-        let x = wrap_point(st.x[a], model.lx, model.lz);
+        let x = wrap_point(st.kin[a].x, model.lx, model.lz);
         let _ = writeln!(
             s,
             "{tag} {ty} {:e} {:e} {:e} {:e} {:e}",
@@ -65,7 +65,7 @@ pub fn lammps_data(scene: &Scene, ck_path: &std::path::Path) -> Result<String, S
     let mut tag = 0usize;
     for &a in &order {
         tag += 1;
-        let (v, w) = (st.v[a], st.w[a]);
+        let (v, w) = (st.kin[a].v, st.kin[a].w);
         let _ = writeln!(
             s,
             "{tag} {:e} {:e} {:e} {:e} {:e} {:e}",

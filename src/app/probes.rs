@@ -112,7 +112,7 @@ impl ProbeSet {
             });
             let at = sim
                 .intruder_slot()
-                .map(|s| wrap_point(sim.state.x[s], sim.model.lx, sim.model.lz));
+                .map(|s| wrap_point(sim.state.kin[s].x, sim.model.lx, sim.model.lz));
             probe.sample(&frame, t, at);
         }
         if let (Some((every, start)), Some(ws)) = (cfg.wstudy, scene.probes.w_study.as_ref())

@@ -174,7 +174,7 @@ fn header_comments(scene: &Scene, sim: &Sim, what: &str, columns: &[(&str, &str)
 fn thermo_row(sim: &Sim) -> Vec<String> {
     let st = &sim.state;
     let ke = st.kinetic_energy(&sim.model);
-    let ux = st.v.iter().map(|v| v.x).sum::<f64>() / st.n().max(1) as f64;
+    let ux = st.kin.iter().map(|k| k.v.x).sum::<f64>() / st.n().max(1) as f64;
     let (ov, _) = sim.forces.max_overlap();
     vec![
         st.step.to_string(),
@@ -499,7 +499,7 @@ impl Runner<'_> {
             phi_settled: self.obs.settled.map(|x| x.1),
             max_overlap_over_d: self.obs.max_overlap,
             kinetic_energy_j: st.kinetic_energy(&sim.model),
-            mean_ux_m_s: st.v.iter().map(|v| v.x).sum::<f64>() / n.max(1) as f64,
+            mean_ux_m_s: st.kin.iter().map(|k| k.v.x).sum::<f64>() / n.max(1) as f64,
             rebuilds: sim.lists.rebuilds,
             steps_per_rebuild: st.step as f64 / sim.lists.rebuilds.max(1) as f64,
             neighbours_per_particle: sim.lists.entries_per_particle(n),
@@ -594,7 +594,7 @@ fn base_floor(_scene: &Scene, sim: &Sim) -> f64 {
         plate
     } else {
         (0..sim.state.n())
-            .map(|a| sim.state.x[a].y - sim.state.radius[a])
+            .map(|a| sim.state.kin[a].x.y - sim.state.radius[a])
             .fold(f64::INFINITY, f64::min)
     }
 }

@@ -114,8 +114,8 @@ fn restitution_errors(s: Setting) -> Result<(f64, f64), String> {
         for _ in 0..20_000 {
             sim.step(false);
             let d = 0.005
-                - (sim.state.x[sim.state.slot_of_id[1] as usize]
-                    - sim.state.x[sim.state.slot_of_id[0] as usize])
+                - (sim.state.kin[sim.state.slot_of_id[1] as usize].x
+                    - sim.state.kin[sim.state.slot_of_id[0] as usize].x)
                     .length();
             if d > 0.0 {
                 touched = true;
@@ -123,8 +123,8 @@ fn restitution_errors(s: Setting) -> Result<(f64, f64), String> {
                 break;
             }
         }
-        let v = sim.state.v[sim.state.slot_of_id[1] as usize].x
-            - sim.state.v[sim.state.slot_of_id[0] as usize].x;
+        let v = sim.state.kin[sim.state.slot_of_id[1] as usize].v.x
+            - sim.state.kin[sim.state.slot_of_id[0] as usize].v.x;
         let err = (v - 0.8800343807891734).abs();
         sum += err;
         max = max.max(err);
@@ -159,7 +159,7 @@ fn profile_run(
                 ));
             }
             slab.sample(&sim.state, &sim.model, sim.time(), sim.model.gravity.y);
-            ux_sum += sim.state.v.iter().map(|v| v.x).sum::<f64>() / sim.state.n() as f64;
+            ux_sum += sim.state.kin.iter().map(|k| k.v.x).sum::<f64>() / sim.state.n() as f64;
             ux_n += 1;
             let f = frame_of(&sim);
             for c in plane_grid(4, sim.model.lx, sim.model.lz, 0.045) {

@@ -69,9 +69,9 @@ pub fn tiled_scene(target: &Scene, from: &Path) -> Result<Scene, String> {
             for a in 0..st.n() {
                 particles.push(Particle {
                     species: name(st.species[a])?,
-                    position: t3(wrap_point(st.x[a], lx, lz) + off),
-                    velocity: t3(st.v[a]),
-                    omega: t3(st.w[a]),
+                    position: t3(wrap_point(st.kin[a].x, lx, lz) + off),
+                    velocity: t3(st.kin[a].v),
+                    omega: t3(st.kin[a].w),
                 });
             }
             for g in 0..st.glued.len() {

@@ -142,7 +142,7 @@ pub fn intruder_phi_i(dir: &Path, scene: &crate::scene::Scene) -> Option<f64> {
     let slot = st.species.iter().position(|&s| s == isp)?;
     let mut sites: Vec<Site> = (0..st.n())
         .map(|a| Site {
-            x: crate::state::wrap_point(st.x[a], model.lx, model.lz),
+            x: crate::state::wrap_point(st.kin[a].x, model.lx, model.lz),
             r: st.radius[a],
         })
         .collect();

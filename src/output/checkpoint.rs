@@ -9,7 +9,7 @@
 //! Restoring rebuilds the neighbour lists from x_ref in the stored order, which reproduces
 //! them exactly, so a resumed run is bit-identical to an uninterrupted one at any step.
 
-use crate::state::{GluedSet, State};
+use crate::state::{GluedSet, Kin, State};
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -78,7 +78,7 @@ pub fn scene_hash(scene: &crate::scene::Scene) -> String {
     h.iter().map(|b| format!("{b:02x}")).collect()
 }
 
-fn put_v3(out: &mut Vec<u8>, v: &[DVec3]) {
+fn put_v3<'a>(out: &mut Vec<u8>, v: impl IntoIterator<Item = &'a DVec3>) {
     for p in v {
         for c in [p.x, p.y, p.z] {
             out.extend_from_slice(&c.to_le_bytes());
@@ -98,7 +98,10 @@ pub fn encode(meta: &CheckpointMeta, st: &State, history: &[(u32, u32, DVec3)]) 
         out.extend_from_slice(&i.to_le_bytes());
     }
     out.extend_from_slice(&st.species);
-    for v in [&st.x, &st.v, &st.w, &st.f, &st.t, &st.x_ref] {
+    put_v3(&mut out, st.kin.iter().map(|k| &k.x));
+    put_v3(&mut out, st.kin.iter().map(|k| &k.v));
+    put_v3(&mut out, st.kin.iter().map(|k| &k.w));
+    for v in [&st.f, &st.t, &st.x_ref] {
         put_v3(&mut out, v);
     }
     for &i in &st.glued.id {
@@ -215,9 +218,12 @@ pub fn decode(
         radius: species.iter().map(|&s| radius_of(s)).collect(),
         id,
         species,
-        x,
-        v,
-        w,
+        kin: x
+            .into_iter()
+            .zip(v)
+            .zip(w)
+            .map(|((x, v), w)| Kin { x, v, w })
+            .collect(),
         f,
         t,
         x_ref,

@@ -22,10 +22,10 @@ pub fn frame_of(sim: &Sim) -> CgFrame {
     for a in 0..st.n() {
         let sp = &m.species[st.species[a] as usize];
         f.particles.push(CgParticle {
-            x: wrap_point(st.x[a], m.lx, m.lz),
+            x: wrap_point(st.kin[a].x, m.lx, m.lz),
             radius: st.radius[a],
             mass: sp.mass,
-            v: st.v[a],
+            v: st.kin[a].v,
             kinetic: Some(st.id[a]) != intruder,
         });
     }
@@ -40,7 +40,7 @@ pub fn frame_of(sim: &Sim) -> CgFrame {
     }
     for r in sim.forces.records() {
         f.contacts.push(CgContact {
-            a: wrap_point(st.x[r.a as usize], m.lx, m.lz),
+            a: wrap_point(st.kin[r.a as usize].x, m.lx, m.lz),
             r: r.r,
             f: r.f,
         });

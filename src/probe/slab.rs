@@ -72,7 +72,7 @@ impl SlabAccumulator {
     /// A range for a state: from the lowest particle bottom to 1.5 × the highest top.
     pub fn for_state(bin: f64, st: &State, floor: f64) -> Self {
         let top = (0..st.n())
-            .map(|a| st.x[a].y + st.radius[a])
+            .map(|a| st.kin[a].x.y + st.radius[a])
             .fold(floor, f64::max);
         SlabAccumulator::new(bin, floor, floor + 1.5 * (top - floor).max(bin))
     }
@@ -81,7 +81,7 @@ impl SlabAccumulator {
     pub fn sample(&mut self, st: &State, model: &Model, t: f64, gy: f64) {
         let hb = 0.5 * self.bin;
         for a in 0..st.n() {
-            let yc = st.x[a].y;
+            let yc = st.kin[a].x.y;
             let r = st.radius[a];
             let rho = model.species[st.species[a] as usize].density;
             let k0 = ((yc - r - self.y0) / hb).floor().max(0.0) as usize;
@@ -95,7 +95,7 @@ impl SlabAccumulator {
                 let v = sphere_slab_volume(yc, r, lo, lo + hb);
                 self.vol[k] += v;
                 self.mass[k] += rho * v;
-                self.vol_ux[k] += v * st.v[a].x;
+                self.vol_ux[k] += v * st.kin[a].v.x;
             }
         }
         self.gy_sum += gy.abs();

@@ -11,20 +11,15 @@
 //! Glued spheres are not in these arrays and are never integrated.
 
 use crate::scene::resolve::Model;
-use crate::state::State;
+use crate::state::{Kin, State};
 use crate::systems::broadphase::pair_list::SsList;
+use crate::systems::contact::prefetch;
 use crate::systems::team::{self, SharedMut};
 use glam::DVec3;
 use rayon::prelude::*;
 
 /// (x, v, ω), (F, τ), species of one particle, as zipped by the kick–drift loop.
-type KickDriftItem<'a> = (
-    (
-        ((&'a mut DVec3, &'a mut DVec3), &'a mut DVec3),
-        (&'a DVec3, &'a DVec3),
-    ),
-    &'a u8,
-);
+type KickDriftItem<'a> = ((&'a mut Kin, (&'a DVec3, &'a DVec3)), &'a u8);
 fn per_species(model: &Model) -> (&[f64], &[f64]) {
     (&model.sp_inv_mass, &model.sp_inv_inertia)
 }
@@ -34,24 +29,22 @@ pub fn kick_drift(st: &mut State, model: &Model) {
     let (im, ii) = per_species(model);
     let h = 0.5 * model.dt;
     let dt = model.dt;
-    let body = |((((x, v), w), (f, t)), s): KickDriftItem| {
+    let body = |((k, (f, t)), s): KickDriftItem| {
         let s = *s as usize;
-        *v += *f * (im[s] * h);
-        *w += *t * (ii[s] * h);
-        *x += *v * dt;
+        k.v += *f * (im[s] * h);
+        k.w += *t * (ii[s] * h);
+        k.x += k.v * dt;
     };
     if crate::systems::parallel_pass(st.n()) {
-        st.x.par_iter_mut()
-            .zip(st.v.par_iter_mut())
-            .zip(st.w.par_iter_mut())
+        st.kin
+            .par_iter_mut()
             .zip(st.f.par_iter().zip(st.t.par_iter()))
             .zip(st.species.par_iter())
             .with_min_len(4096)
             .for_each(body);
     } else {
-        st.x.iter_mut()
-            .zip(st.v.iter_mut())
-            .zip(st.w.iter_mut())
+        st.kin
+            .iter_mut()
             .zip(st.f.iter().zip(st.t.iter()))
             .zip(st.species.iter())
             .for_each(body);
@@ -98,6 +91,16 @@ fn add_shares(ss: &SsList, a: usize, f: &mut [DVec3], t: &mut [DVec3]) {
 /// the particles whose contacts it just computed, and the MeanFlow sum, merged piece by
 /// piece, does not depend on the thread count.
 const FINISH_CHUNK: usize = 4096;
+
+/// Records of x, v, ω asked for ahead of the end-of-step pass (about 2.3 KB), where the
+/// contact scan prefetches too ([`crate::systems::broadphase::Lists::prefetch_on`]). The pass
+/// streams one 72 B record per particle where it streamed three arrays of 24 B, and the
+/// hardware prefetcher, which runs a fixed number of lines ahead of each stream, then covers
+/// a third of the time: without this the pass took 1.24 / 1.22 × as long at 1M / 256k on
+/// one thread (1 M, `bench --tile-from RUN --steps 200`: 3.37–3.46 s against 2.65–2.74 s of
+/// 200 steps with the three arrays; 2.58–2.65 s with it; 256k: 8, 16, 32, 64, 128 records
+/// ahead 1.46, 1.38, 1.32–1.41, 1.39, 1.39 s against 1.64 without).
+const RECORDS_AHEAD: usize = 32;
 
 /// The pieces of the end-of-step pass over `n` particles (`ns` small ones in force blocks
 /// `bounds`): `pieces` their slot ranges in order, `first[b]` the first piece of block b,
@@ -148,9 +151,7 @@ pub fn finish(
     let t_next = lists.elapsed(st.step + 1);
     let mass = &model.sp_mass;
     let State {
-        x,
-        v,
-        w,
+        kin,
         f,
         t,
         species,
@@ -168,31 +169,35 @@ pub fn finish(
         "the end-of-step pass before the lists were built for these particles"
     );
     let ss = &lists.ss;
+    // ahead where the contact scan prefetches too (the particles outgrow the caches)
+    let ahead = lists.prefetch_on(n);
     let lists_ref: &crate::systems::broadphase::Lists = lists;
-    let piece = |a0: usize,
-                 x: &mut [DVec3],
-                 v: &mut [DVec3],
-                 w: &mut [DVec3],
-                 f: &mut [DVec3],
-                 t: &mut [DVec3]|
-     -> Accum {
+    let piece = |a0: usize, kin: &mut [Kin], f: &mut [DVec3], t: &mut [DVec3]| -> Accum {
         let mut acc = Accum::default();
         if mode == Finish::Gather {
             return acc;
         }
-        for k in 0..x.len() {
-            let a = a0 + k;
-            let sp = species[a] as usize;
-            v[k] += f[k] * (im[sp] * h);
-            w[k] += t[k] * (ii[sp] * h);
+        let n = kin.len();
+        let (f, t) = (&mut f[..n], &mut t[..n]);
+        let (sp_of, x_ref) = (&species[a0..a0 + n], &x_ref[a0..a0 + n]);
+        for k in 0..n {
+            if ahead {
+                prefetch::record(kin, k + RECORDS_AHEAD);
+            }
+            let sp = sp_of[k] as usize;
+            let mut q = kin[k];
+            let (fk, tk) = (f[k], t[k]);
+            q.v += fk * (im[sp] * h);
+            q.w += tk * (ii[sp] * h);
             if let Finish::KickAndStart { g_next } = mode {
-                v[k] += f[k] * (im[sp] * h);
-                w[k] += t[k] * (ii[sp] * h);
-                x[k] += v[k] * dt;
+                q.v += fk * (im[sp] * h);
+                q.w += tk * (ii[sp] * h);
+                q.x += q.v * dt;
                 f[k] = g_next * mass[sp];
                 t[k] = DVec3::ZERO;
-                lists_ref.accumulate(kind, a, x[k] - x_ref[a], t_next, &mut acc);
+                lists_ref.accumulate(kind, a0 + k, q.x - x_ref[k], t_next, &mut acc);
             }
+            kin[k] = q;
         }
         acc
     };
@@ -203,7 +208,7 @@ pub fn finish(
     if nb > 1 && team::threads() > 1 {
         // nb > 1: the lists are built, with nb + 1 block boundaries
         let small = |b: usize| ss.block_start[b] as usize;
-        let (xp, vp, wp) = (SharedMut::new(x), SharedMut::new(v), SharedMut::new(w));
+        let kp = SharedMut::new(kin);
         let (fp, tp, pp) = (
             SharedMut::new(f),
             SharedMut::new(t),
@@ -230,14 +235,8 @@ pub fn finish(
                 // SAFETY: pieces are disjoint particle ranges within n, and piece k's
                 // partial sum is written by the one thread that does piece k.
                 unsafe {
-                    pp.slice(k, k + 1)[0] = piece(
-                        a,
-                        xp.slice(a, b),
-                        vp.slice(a, b),
-                        wp.slice(a, b),
-                        fp.slice(a, b),
-                        tp.slice(a, b),
-                    );
+                    pp.slice(k, k + 1)[0] =
+                        piece(a, kp.slice(a, b), fp.slice(a, b), tp.slice(a, b));
                 }
             }
         });
@@ -245,14 +244,7 @@ pub fn finish(
         add_shares(ss, 0, &mut f[..ns], &mut t[..ns]);
         for (k, p) in parts.iter_mut().enumerate() {
             let (a, b) = (pieces[k].0 as usize, pieces[k].1 as usize);
-            *p = piece(
-                a,
-                &mut x[a..b],
-                &mut v[a..b],
-                &mut w[a..b],
-                &mut f[a..b],
-                &mut t[a..b],
-            );
+            *p = piece(a, &mut kin[a..b], &mut f[a..b], &mut t[a..b]);
         }
     }
     let mut total = Accum::default();

@@ -18,10 +18,10 @@ pub fn apply(st: &mut State, tethers: &[TetherSpec]) -> (f64, f64) {
     let mut first = (0.0, 0.0);
     for (k, t) in tethers.iter().enumerate() {
         let s = st.slot_of_id[t.id as usize] as usize;
-        let fs = -t.k_s * (st.x[s].y - t.y0);
+        let fs = -t.k_s * (st.kin[s].x.y - t.y0);
         st.f[s].y += fs;
         if k == 0 {
-            first = (fs, st.x[s].y);
+            first = (fs, st.kin[s].x.y);
         }
     }
     first

@@ -29,12 +29,12 @@ fn describe(st: &State, slot: usize) -> String {
     format!(
         "particle id {} at ({:.5}, {:.5}, {:.5}) m, v = ({:.3}, {:.3}, {:.3}) m/s",
         st.id[slot],
-        st.x[slot].x,
-        st.x[slot].y,
-        st.x[slot].z,
-        st.v[slot].x,
-        st.v[slot].y,
-        st.v[slot].z
+        st.kin[slot].x.x,
+        st.kin[slot].x.y,
+        st.kin[slot].x.z,
+        st.kin[slot].v.x,
+        st.kin[slot].v.y,
+        st.kin[slot].v.z
     )
 }
 
@@ -53,9 +53,9 @@ pub fn check(
         )
     };
     for a in 0..st.n() {
-        if !(st.x[a].is_finite()
-            && st.v[a].is_finite()
-            && st.w[a].is_finite()
+        if !(st.kin[a].x.is_finite()
+            && st.kin[a].v.is_finite()
+            && st.kin[a].w.is_finite()
             && st.f[a].is_finite())
         {
             return Err(Diagnosis {
@@ -73,9 +73,9 @@ pub fn check(
     for w in &model.walls {
         for a in 0..st.n() {
             let h = if w.up {
-                st.x[a].y - w.y
+                st.kin[a].x.y - w.y
             } else {
-                w.y - st.x[a].y
+                w.y - st.kin[a].x.y
             };
             if h < 0.0 {
                 return Err(Diagnosis {

@@ -39,21 +39,21 @@ pub fn insert_intruder(
     let mut moved = vec![];
     let mut v_sum = DVec3::ZERO;
     for a in 0..st.n() {
-        let mut dx = st.x[a] - c;
+        let mut dx = st.kin[a].x - c;
         dx.x -= lx * (dx.x / lx).round();
         dx.z -= lz * (dx.z / lz).round();
         if dx.length() < r_i + st.radius[a] + 0.05 * d {
             moved.push(a);
-            v_sum += st.v[a];
+            v_sum += st.kin[a].v;
         }
     }
     let top = (0..st.n())
-        .map(|a| st.x[a].y + st.radius[a])
+        .map(|a| st.kin[a].x.y + st.radius[a])
         .fold(f64::NEG_INFINITY, f64::max);
     let (mut vt, mut nt) = (DVec3::ZERO, 0usize);
     for a in 0..st.n() {
-        if st.x[a].y > top - 2.0 * d {
-            vt += st.v[a];
+        if st.kin[a].x.y > top - 2.0 * d {
+            vt += st.kin[a].v;
             nt += 1;
         }
     }
@@ -66,13 +66,13 @@ pub fn insert_intruder(
     for (k, &slot) in moved.iter().enumerate() {
         let layer = k / (nx * nz);
         let cell = k % (nx * nz);
-        st.x[slot] = DVec3::new(
+        st.kin[slot].x = DVec3::new(
             (cell % nx) as f64 * lx / nx as f64 + 0.5 * a,
             surface_y + layer as f64 * a,
             (cell / nx) as f64 * lz / nz as f64 + 0.5 * a,
         );
-        st.v[slot] = v_top;
-        st.w[slot] = DVec3::ZERO;
+        st.kin[slot].v = v_top;
+        st.kin[slot].w = DVec3::ZERO;
     }
     let moved_ids: Vec<u32> = moved.iter().map(|&s| st.id[s]).collect();
     history.retain(|(o, p, _)| !moved_ids.contains(o) && !moved_ids.contains(p));
@@ -87,9 +87,14 @@ pub fn insert_intruder(
     st.id.insert(at, id);
     st.species.insert(at, species as u8);
     st.radius.insert(at, r_i);
-    st.x.insert(at, c);
-    st.v.insert(at, v_i);
-    st.w.insert(at, DVec3::ZERO);
+    st.kin.insert(
+        at,
+        crate::state::Kin {
+            x: c,
+            v: v_i,
+            w: DVec3::ZERO,
+        },
+    );
     st.f.insert(at, DVec3::ZERO);
     st.t.insert(at, DVec3::ZERO);
     st.x_ref.insert(at, c);

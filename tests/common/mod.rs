@@ -31,7 +31,7 @@ pub fn slot(sim: &Sim, id: u32) -> usize {
 /// Position, velocity, angular velocity of a mobile particle id.
 pub fn body(sim: &Sim, id: u32) -> (DVec3, DVec3, DVec3) {
     let s = slot(sim, id);
-    (sim.state.x[s], sim.state.v[s], sim.state.w[s])
+    (sim.state.kin[s].x, sim.state.kin[s].v, sim.state.kin[s].w)
 }
 
 /// The reference numbers computed independently of granlift (copied from
@@ -60,9 +60,9 @@ pub fn assert_same_particles(a: &Sim, b: &Sim) {
     for k in 0..a.state.n() {
         assert_eq!(a.state.id[k], b.state.id[k]);
         for (p, q) in [
-            (a.state.x[k], b.state.x[k]),
-            (a.state.v[k], b.state.v[k]),
-            (a.state.w[k], b.state.w[k]),
+            (a.state.kin[k].x, b.state.kin[k].x),
+            (a.state.kin[k].v, b.state.kin[k].v),
+            (a.state.kin[k].w, b.state.kin[k].w),
             (a.state.f[k], b.state.f[k]),
             (a.state.t[k], b.state.t[k]),
         ] {

@@ -17,7 +17,7 @@ pub mod pair_list;
 
 use crate::scene::resolve::Model;
 use crate::scene::schema::Rebuild;
-use crate::state::{PermuteScratch, State, wrap_point};
+use crate::state::{Centre, PermuteScratch, State, wrap_point};
 use crate::systems::team::{self, SharedMut};
 use cell_grid::CellGrid;
 use glam::DVec3;
@@ -26,11 +26,12 @@ use large::{ExtraPair, WallPair, build_extra, build_walls};
 use pair_list::{J_MASK, SsList, shift_table};
 
 /// Smallest and largest y of `x` (∞, −∞ when empty), on the team for many points.
-pub fn y_range(x: &[DVec3]) -> (f64, f64) {
+pub fn y_range<P: Centre + Sync>(x: &[P]) -> (f64, f64) {
     let range = |r: std::ops::Range<usize>| {
         x[r].iter()
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
-                (lo.min(p.y), hi.max(p.y))
+                let y = p.centre().y;
+                (lo.min(y), hi.max(y))
             })
     };
     team::reduce(
@@ -55,7 +56,7 @@ pub struct AdvectProfile {
 impl AdvectProfile {
     /// Measure the profile of the mobile particles in bins of `dy`.
     pub fn measure(st: &State, dy: f64) -> AdvectProfile {
-        let (lo, hi) = y_range(&st.x);
+        let (lo, hi) = y_range(&st.kin);
         if !lo.is_finite() {
             return AdvectProfile {
                 y0: 0.0,
@@ -66,7 +67,8 @@ impl AdvectProfile {
         }
         let nb = ((((hi - lo) / dy).floor() as usize) + 1).min(100_000);
         let (mut sum, mut cnt) = (vec![0.0; nb], vec![0u32; nb]);
-        for (p, v) in st.x.iter().zip(&st.v) {
+        for k in &st.kin {
+            let (p, v) = (k.x, k.v);
             let k = (((p.y - lo) / dy) as usize).min(nb - 1);
             sum[k] += v.x;
             cnt[k] += 1;
@@ -344,8 +346,8 @@ impl Lists {
             self.ss.swap_rows(&mut self.prev);
         }
         let (lx, lz) = (model.lx, model.lz);
-        team::for_each_mut(team::worth(ns), &mut st.x, |_, p| {
-            *p = wrap_point(*p, lx, lz)
+        team::for_each_mut(team::worth(ns), &mut st.kin, |_, k| {
+            k.x = wrap_point(k.x, lx, lz)
         });
         self.build_from_current(st, model);
         if by_slot {
@@ -370,8 +372,8 @@ impl Lists {
         model: &Model,
         history: &[(u32, u32, DVec3)],
     ) {
-        for p in st.x.iter_mut() {
-            *p = wrap_point(*p, model.lx, model.lz);
+        for k in st.kin.iter_mut() {
+            k.x = wrap_point(k.x, model.lx, model.lz);
         }
         self.build_from_current(st, model);
         self.stash.clear();
@@ -395,14 +397,20 @@ impl Lists {
         let ns = st.n_small;
         self.advect = Some(AdvectProfile::measure(st, model.d_ref));
         let (cut, max_layers) = self.cell_size(st, model);
+        // the centres into x_ref (the grid sorts a plain array of them), then again in the
+        // new order after the permutation
+        let take_centres = |st: &mut State| {
+            let State { kin, x_ref, .. } = st;
+            x_ref.resize(kin.len(), DVec3::ZERO);
+            team::for_each_mut(team::worth(ns), x_ref, |a, r| *r = kin[a].x);
+        };
+        take_centres(st);
         self.grid
-            .resize(&st.x[..ns], model.lx, model.lz, cut, max_layers);
+            .resize(&st.x_ref[..ns], model.lx, model.lz, cut, max_layers);
         self.grid
-            .sort(&st.x[..ns], &mut self.perm, &mut self.counts);
+            .sort(&st.x_ref[..ns], &mut self.perm, &mut self.counts);
         st.permute_small(&self.perm, &mut self.scratch);
-        let State { x, x_ref, .. } = st;
-        x_ref.resize(x.len(), DVec3::ZERO);
-        team::for_each_mut(team::worth(ns), x_ref, |a, r| *r = x[a]);
+        take_centres(st);
         self.build_lists_sorted(st, model, true);
     }
 
@@ -557,7 +565,7 @@ impl Lists {
         let t = self.elapsed(st.step);
         let mut acc = Accum::default();
         for a in 0..st.n() {
-            self.accumulate(kind, a, st.x[a] - st.x_ref[a], t, &mut acc);
+            self.accumulate(kind, a, st.kin[a].x - st.x_ref[a], t, &mut acc);
         }
         self.decide(kind, &acc, st.n(), t)
     }

@@ -24,7 +24,7 @@ use super::prefetch;
 use super::traits::{Law, Tangential};
 use crate::scene::resolve::Model;
 use crate::scene::resolve::WallSpec;
-use crate::state::State;
+use crate::state::{Kin, State};
 use crate::systems::broadphase::Lists;
 use crate::systems::broadphase::large::{ExtraPair, WallPair, wall_distance};
 use crate::systems::broadphase::pair_list::{CrossShare, J_MASK};
@@ -123,9 +123,8 @@ impl ForceWork {
 
 /// Read-only inputs of the pair loops.
 struct Ctx<'a> {
-    x: &'a [DVec3],
-    v: &'a [DVec3],
-    w: &'a [DVec3],
+    /// x, v, ω of each particle.
+    kin: &'a [Kin],
     /// Radius by species [m]: the pair loops read a particle's radius from its species
     /// (one byte per particle, 1 MB at a million particles) rather than from the 8 B per
     /// particle radius array, whose partner reads miss the cache once the scene outgrows it.
@@ -296,10 +295,9 @@ fn flush<L: Law>(b: &mut Batch, c: &Ctx, ss: &SsRefs, o: &mut BlockOut) {
         unsafe {
             let e = *ss.nbr.get_unchecked(p);
             let j = (e & J_MASK) as usize;
-            debug_assert!(j < c.x.len() && i < c.x.len());
-            let r = *c.x.get_unchecked(i)
-                - *c.x.get_unchecked(j)
-                - *c.shifts.get_unchecked((e >> 28) as usize);
+            debug_assert!(j < c.kin.len() && i < c.kin.len());
+            let (ki, kj) = (c.kin.get_unchecked(i), c.kin.get_unchecked(j));
+            let r = ki.x - kj.x - *c.shifts.get_unchecked((e >> 28) as usize);
             let (ri, rj) = (c.radius_of(i), c.radius_of(j));
             let pm = *ss.start.get_unchecked(i) as usize + *ss.nin.get_unchecked(i) as usize;
             b.j[l] = j as u32;
@@ -309,8 +307,8 @@ fn flush<L: Law>(b: &mut Batch, c: &Ctx, ss: &SsRefs, o: &mut BlockOut) {
             b.rz[l] = r.z;
             b.r2[l] = r.length_squared();
             b.rs[l] = ri + rj;
-            let dv = *c.v.get_unchecked(i) - *c.v.get_unchecked(j);
-            let rw = *c.w.get_unchecked(i) * ri + *c.w.get_unchecked(j) * rj;
+            let dv = ki.v - kj.v;
+            let rw = ki.w * ri + kj.w * rj;
             b.dvx[l] = dv.x;
             b.dvy[l] = dv.y;
             b.dvz[l] = dv.z;
@@ -405,7 +403,7 @@ fn small_block_impl<L: Law>(c: &Ctx, ss: &SsRefs, i0: usize, i1: usize, o: &mut 
     o.shares.clear();
     assert!(
         ss.start[i1] as usize <= ss.nbr.len()
-            && i1 <= c.x.len()
+            && i1 <= c.kin.len()
             && o.hist.len()
                 >= if history {
                     ss.start[i1] as usize - o.p0
@@ -423,7 +421,7 @@ fn small_block_impl<L: Law>(c: &Ctx, ss: &SsRefs, i0: usize, i1: usize, o: &mut 
             if c.prefetch {
                 let q = (p + prefetch::DISTANCE).min(pb - 1);
                 let jq = (*ss.nbr.get_unchecked(q) & J_MASK) as usize;
-                prefetch::partner(c.x, c.v, c.w, o.f, o.t, jq, jq.wrapping_sub(o.i0));
+                prefetch::partner(c.kin, o.f, o.t, jq, jq.wrapping_sub(o.i0));
                 prefetch::entries(ss.owner, ss.nbr, q + prefetch::LIST_AHEAD);
                 if history {
                     prefetch::history(o.hist, q - o.p0);
@@ -431,12 +429,12 @@ fn small_block_impl<L: Law>(c: &Ctx, ss: &SsRefs, i0: usize, i1: usize, o: &mut 
             }
             let i = *ss.owner.get_unchecked(p) as usize;
             debug_assert!(i >= i0 && i < i1);
-            let xi = *c.x.get_unchecked(i);
+            let xi = c.kin.get_unchecked(i).x;
             let ri = c.radius_of(i);
             let e = *ss.nbr.get_unchecked(p);
             let j = (e & J_MASK) as usize;
-            debug_assert!(j < c.x.len());
-            let r = xi - *c.x.get_unchecked(j) - *c.shifts.get_unchecked((e >> 28) as usize);
+            debug_assert!(j < c.kin.len());
+            let r = xi - c.kin.get_unchecked(j).x - *c.shifts.get_unchecked((e >> 28) as usize);
             let rs = ri + c.radius_of(j);
             let touching = r.length_squared() < rs * rs;
             if history {
@@ -496,7 +494,8 @@ fn glued_pairs<L: Law>(c: &Ctx, o: &mut BlockOut) {
         debug_assert!(e.glued && a >= o.i0 && a - o.i0 < o.f.len());
         let (ra, rg) = (c.sp_radius[c.species[a] as usize], c.glued_radius[g]);
         let rs = ra + rg;
-        let r = c.x[a] - c.glued_x[g] - c.shifts[e.code as usize];
+        let ka = &c.kin[a];
+        let r = ka.x - c.glued_x[g] - c.shifts[e.code as usize];
         let h = if history {
             &mut o.glued_hist[k]
         } else {
@@ -504,9 +503,9 @@ fn glued_pairs<L: Law>(c: &Ctx, o: &mut BlockOut) {
         };
         // ω R as the serial pass forms it with a glued partner (ω_g = 0), for the same bits:
         // adding the zero ω_g R_g turns a −0 component into +0 (v − v_g = v exactly)
-        let rw = c.w[a] * ra + DVec3::ZERO * rg;
+        let rw = ka.w * ra + DVec3::ZERO * rg;
         let pp = &c.pair_glued[e.pp as usize];
-        let Some((out, delta)) = extra_pair::<L>(pp, r, rs, c.v[a], rw, h, c.dt) else {
+        let Some((out, delta)) = extra_pair::<L>(pp, r, rs, ka.v, rw, h, c.dt) else {
             continue;
         };
         o.f[a - o.i0] += out.f;
@@ -577,9 +576,16 @@ fn block_walls<L: Law>(c: &Ctx, o: &mut BlockOut) {
         };
         let wall = &c.walls[wp.wall as usize];
         let pp = &c.wall_params[sp];
-        let Some((out, delta, r)) =
-            wall_pair::<L>(pp, wall, c.x[a].y, ra, c.v[a], c.w[a] * ra, h, c.dt)
-        else {
+        let Some((out, delta, r)) = wall_pair::<L>(
+            pp,
+            wall,
+            c.kin[a].x.y,
+            ra,
+            c.kin[a].v,
+            c.kin[a].w * ra,
+            h,
+            c.dt,
+        ) else {
             continue;
         };
         o.f[a - o.i0] += out.f;
@@ -691,9 +697,7 @@ pub fn compute<L: Law>(
         }
     }
     let State {
-        x,
-        v,
-        w,
+        kin,
         f,
         t,
         radius,
@@ -708,9 +712,7 @@ pub fn compute<L: Law>(
             .all(|(&r, &s)| r == model.sp_radius[s as usize])
     );
     let c = Ctx {
-        x,
-        v,
-        w,
+        kin,
         sp_radius: &model.sp_radius,
         species,
         glued_x: &glued.x,
@@ -723,7 +725,7 @@ pub fn compute<L: Law>(
         shifts: &lists.shifts,
         dt: model.dt,
         diag,
-        prefetch: lists.prefetch_on(x.len()),
+        prefetch: lists.prefetch_on(kin.len()),
     };
     let ss = &mut lists.ss;
     let refs = SsRefs {
@@ -815,9 +817,9 @@ pub fn compute<L: Law>(
         let (xb, vb, wb, rb) = if e.glued {
             (glued.x[b], DVec3::ZERO, DVec3::ZERO, glued.radius[b])
         } else {
-            (x[b], v[b], w[b], radius[b])
+            (kin[b].x, kin[b].v, kin[b].w, radius[b])
         };
-        let r = x[a] - xb - lists.shifts[e.code as usize];
+        let r = kin[a].x - xb - lists.shifts[e.code as usize];
         let ra = radius[a];
         let rs = ra + rb;
         let h = if history {
@@ -830,7 +832,7 @@ pub fn compute<L: Law>(
         } else {
             &model.pair[e.pp as usize]
         };
-        let (dv, rw) = (v[a] - vb, w[a] * ra + wb * rb);
+        let (dv, rw) = (kin[a].v - vb, kin[a].w * ra + wb * rb);
         let Some((o, delta)) = extra_pair::<L>(pp, r, rs, dv, rw, h, model.dt) else {
             continue;
         };
@@ -872,9 +874,16 @@ pub fn compute<L: Law>(
             &mut dummy
         };
         let pp = &model.wall_params[species[a] as usize];
-        let Some((o, delta, r)) =
-            wall_pair::<L>(pp, wall, x[a].y, ra, v[a], w[a] * ra, h, model.dt)
-        else {
+        let Some((o, delta, r)) = wall_pair::<L>(
+            pp,
+            wall,
+            kin[a].x.y,
+            ra,
+            kin[a].v,
+            kin[a].w * ra,
+            h,
+            model.dt,
+        ) else {
             continue;
         };
         f[a] += o.f;

@@ -28,6 +28,7 @@
 //!
 //! A prefetch never changes a result (no fault, no store): bits are the same either way.
 
+use crate::state::Kin;
 use glam::DVec3;
 use std::sync::OnceLock;
 
@@ -80,6 +81,19 @@ fn worth_it(n: usize, threads: usize, l2: usize) -> bool {
     n * HOT_BYTES > 4 * l2 * threads.max(1)
 }
 
+/// Ask for the cache line holding byte `p` (never dereferenced).
+#[inline(always)]
+fn line_at(p: *const u8) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
+        // SAFETY: prefetch is a hint; it neither faults nor reads the data into registers.
+        unsafe { _mm_prefetch::<_MM_HINT_T0>(p as *const i8) };
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = p;
+}
+
 /// Ask for the cache line holding `a[k]`. Any `k` is allowed: the address is computed with
 /// wrapping arithmetic and never dereferenced.
 #[inline(always)]
@@ -94,22 +108,24 @@ fn line<T>(a: &[T], k: usize) {
     let _ = (a, k);
 }
 
-/// Ask for the lines of particle j's x, v, ω and (offset `jf` in the block's slices) F, τ.
+/// Ask for the lines of particle j's x, v, ω (one 72 B record: two lines) and (offset `jf`
+/// in the block's slices) F, τ.
 #[inline(always)]
-pub fn partner(
-    x: &[DVec3],
-    v: &[DVec3],
-    w: &[DVec3],
-    f: &[DVec3],
-    t: &[DVec3],
-    j: usize,
-    jf: usize,
-) {
-    line(x, j);
-    line(v, j);
-    line(w, j);
+pub fn partner(kin: &[Kin], f: &[DVec3], t: &[DVec3], j: usize, jf: usize) {
+    line(kin, j);
+    // the record's last byte: the second line (the same one when the record starts a line)
+    let last = kin.as_ptr().wrapping_add(j) as *const u8;
+    line_at(last.wrapping_add(std::mem::size_of::<Kin>() - 1));
     line(f, jf);
     line(t, jf);
+}
+
+/// Ask for both lines of particle `k`'s x, v, ω record (`k` may lie past the end).
+#[inline(always)]
+pub fn record(kin: &[Kin], k: usize) {
+    let p = kin.as_ptr().wrapping_add(k) as *const u8;
+    line_at(p);
+    line_at(p.wrapping_add(std::mem::size_of::<Kin>() - 1));
 }
 
 /// Ask for the line of list entry `q`'s row (`owner`) and neighbour word (`nbr`); `q` may
