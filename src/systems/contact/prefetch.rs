@@ -5,8 +5,8 @@
 //! Along the Morton order most partners are near i in memory, but a pair that crosses a
 //! boundary of a large Morton cube reaches far back or ahead; once the particle arrays
 //! outgrow the L2 cache those reads miss, and the scan (whose next lane depends on the last
-//! test) waits on them. Prefetching the five lines of the partner `DISTANCE` entries ahead
-//! hides that latency. Where the particles fit the caches, the out-of-order core already
+//! test) waits on them. Prefetching the partner's lines `DISTANCE` entries ahead (its x, v,
+//! ω record, two lines, and its F and τ) hides that latency. Where the particles fit the caches, the out-of-order core already
 //! overlaps the misses (they hit the L3) and the prefetches are overhead, so the scan
 //! prefetches only when the hot arrays (x, v, ω, F, τ: 120 B per particle) of one thread's
 //! share of the particles exceed 4 L2 caches: 8 MiB here, from about 70k particles on one
