@@ -97,7 +97,7 @@ const FINISH_CHUNK: usize = 4096;
 /// streams one 72 B record per particle where it streamed three arrays of 24 B, and the
 /// hardware prefetcher, which runs a fixed number of lines ahead of each stream, then covers
 /// a third of the time: without this the pass took 1.24 / 1.22 × as long at 1M / 256k on
-/// one thread (1 M, `bench --tile-from RUN --steps 200`: 3.37–3.46 s against 2.65–2.74 s of
+/// one thread (1M, `bench --tile-from RUN --steps 200`: 3.37–3.46 s against 2.65–2.74 s of
 /// 200 steps with the three arrays; 2.58–2.65 s with it; 256k: 8, 16, 32, 64, 128 records
 /// ahead 1.46, 1.38, 1.32–1.41, 1.39, 1.39 s against 1.64 without).
 const RECORDS_AHEAD: usize = 32;

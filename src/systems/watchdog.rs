@@ -26,15 +26,10 @@ pub fn suggested_dt(scene: &Scene, model: &Model) -> f64 {
 }
 
 fn describe(st: &State, slot: usize) -> String {
+    let (x, v) = (st.kin[slot].x, st.kin[slot].v);
     format!(
         "particle id {} at ({:.5}, {:.5}, {:.5}) m, v = ({:.3}, {:.3}, {:.3}) m/s",
-        st.id[slot],
-        st.kin[slot].x.x,
-        st.kin[slot].x.y,
-        st.kin[slot].x.z,
-        st.kin[slot].v.x,
-        st.kin[slot].v.y,
-        st.kin[slot].v.z
+        st.id[slot], x.x, x.y, x.z, v.x, v.y, v.z
     )
 }
 
@@ -53,11 +48,8 @@ pub fn check(
         )
     };
     for a in 0..st.n() {
-        if !(st.kin[a].x.is_finite()
-            && st.kin[a].v.is_finite()
-            && st.kin[a].w.is_finite()
-            && st.f[a].is_finite())
-        {
+        let k = &st.kin[a];
+        if !(k.x.is_finite() && k.v.is_finite() && k.w.is_finite() && st.f[a].is_finite()) {
             return Err(Diagnosis {
                 step: st.step,
                 message: format!(

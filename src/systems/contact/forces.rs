@@ -576,16 +576,9 @@ fn block_walls<L: Law>(c: &Ctx, o: &mut BlockOut) {
         };
         let wall = &c.walls[wp.wall as usize];
         let pp = &c.wall_params[sp];
-        let Some((out, delta, r)) = wall_pair::<L>(
-            pp,
-            wall,
-            c.kin[a].x.y,
-            ra,
-            c.kin[a].v,
-            c.kin[a].w * ra,
-            h,
-            c.dt,
-        ) else {
+        let ka = &c.kin[a];
+        let Some((out, delta, r)) = wall_pair::<L>(pp, wall, ka.x.y, ra, ka.v, ka.w * ra, h, c.dt)
+        else {
             continue;
         };
         o.f[a - o.i0] += out.f;

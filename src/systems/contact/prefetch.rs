@@ -6,8 +6,9 @@
 //! boundary of a large Morton cube reaches far back or ahead; once the particle arrays
 //! outgrow the L2 cache those reads miss, and the scan (whose next lane depends on the last
 //! test) waits on them. Prefetching the partner's lines `DISTANCE` entries ahead (its x, v,
-//! ω record, two lines, and its F and τ) hides that latency. Where the particles fit the caches, the out-of-order core already
-//! overlaps the misses (they hit the L3) and the prefetches are overhead, so the scan
+//! ω record, two lines, and its F and τ) hides that latency. Where the particles fit the
+//! caches, the out-of-order core already overlaps the misses (they hit the L3) and the
+//! prefetches are overhead, so the scan
 //! prefetches only when the hot arrays (x, v, ω, F, τ: 120 B per particle) of one thread's
 //! share of the particles exceed 4 L2 caches: 8 MiB here, from about 70k particles on one
 //! thread and 140k on two ([`wanted`]). Measured with `granlift bench --ab-prefetch` (2 MiB L2
@@ -112,15 +113,13 @@ fn line<T>(a: &[T], k: usize) {
 /// in the block's slices) F, τ.
 #[inline(always)]
 pub fn partner(kin: &[Kin], f: &[DVec3], t: &[DVec3], j: usize, jf: usize) {
-    line(kin, j);
-    // the record's last byte: the second line (the same one when the record starts a line)
-    let last = kin.as_ptr().wrapping_add(j) as *const u8;
-    line_at(last.wrapping_add(std::mem::size_of::<Kin>() - 1));
+    record(kin, j);
     line(f, jf);
     line(t, jf);
 }
 
-/// Ask for both lines of particle `k`'s x, v, ω record (`k` may lie past the end).
+/// Ask for both lines of particle `k`'s x, v, ω record: those of its first and last byte
+/// (72 B always span two lines). `k` may lie past the end.
 #[inline(always)]
 pub fn record(kin: &[Kin], k: usize) {
     let p = kin.as_ptr().wrapping_add(k) as *const u8;
