@@ -3,6 +3,10 @@
 //! collects everything above a cap, so a particle ejected far above the bed costs one tall
 //! cell, not millions of empty ones). Cells are ranked along a Morton curve; sorting the
 //! particles by cell rank gives the storage order, so every cell is a contiguous slot range.
+//! Wide beds (at least [`COLUMN_ORDER_FROM`] columns) rank by column instead: a 2-D Morton
+//! curve over (x, z), each column's cells bottom to top, so that a particle's partners above
+//! and below lie within its own column (~60 particles on the chute) and fewer of them lie far
+//! along the curve. The order depends on the grid only, never on the thread count.
 
 use super::counting_sort::counting_sort;
 use crate::systems::team::{self, SharedMut};
@@ -41,6 +45,15 @@ fn spread3(mut v: u64) -> u64 {
     v = (v | (v << 2)) & 0x1249249249249249;
     v
 }
+
+/// Columns (nx nz) from which the cells are ranked by column. Measured on the chute scenes
+/// (`bench scenes/scaling/chute_S.ron --tile-from RUN`, alternating with the Morton order):
+/// 1M (17,689 columns) 1.062 / 1.005 on one / two threads (6 pairs each against the
+/// committed binary; 1.025 / 1.025 in 4 pairs before), 256k (4,356) 1.003 / 1.004 on one
+/// thread; on chute25 (256 columns) the column
+/// order ran 1.011 / 0.967 on one / two threads (its two force blocks then meet on two full-
+/// height planes instead of one horizontal one), so small beds keep the 3-D Morton curve.
+pub const COLUMN_ORDER_FROM: usize = 4096;
 
 impl CellGrid {
     pub fn ncells(&self) -> usize {
@@ -87,13 +100,18 @@ impl CellGrid {
         self.y0 = ymin;
         if self.dims != (nx, ny, nz) {
             self.dims = (nx, ny, nz);
+            let columns = nx * nz >= COLUMN_ORDER_FROM;
             let mut order: Vec<(u64, u32)> = Vec::with_capacity(self.ncells());
             for iy in 0..ny {
                 for iz in 0..nz {
                     for ix in 0..nx {
-                        let code = spread3(ix as u64)
-                            | (spread3(iy as u64) << 1)
-                            | (spread3(iz as u64) << 2);
+                        let code = if columns {
+                            ((spread3(ix as u64) | (spread3(iz as u64) << 1)) << 20) | iy as u64
+                        } else {
+                            spread3(ix as u64)
+                                | (spread3(iy as u64) << 1)
+                                | (spread3(iz as u64) << 2)
+                        };
                         order.push((code, self.linear(ix, iy, iz) as u32));
                     }
                 }
@@ -173,6 +191,34 @@ impl CellGrid {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn wide_grids_rank_cells_by_column_bottom_to_top() {
+        for (side, columns) in [(64usize, true), (16, false)] {
+            let mut g = CellGrid::default();
+            let l = side as f64;
+            // cells of 1 × 1 × 1 over a box of side × 12 × side
+            let pts = [DVec3::new(0.5, 0.0, 0.5), DVec3::new(0.5, 11.5, 0.5)];
+            g.resize(&pts, l, l, 1.0, 100);
+            assert_eq!((g.nx, g.ny, g.nz), (side, 12, side));
+            assert_eq!(g.nx * g.nz >= COLUMN_ORDER_FROM, columns);
+            // a permutation of the cells
+            let mut seen = vec![false; g.ncells()];
+            for &r in &g.rank {
+                assert!(!seen[r as usize]);
+                seen[r as usize] = true;
+            }
+            // by column: a column's cells have consecutive ranks, bottom first
+            let col = |ix, iz| (0..g.ny).map(move |iy| (ix, iy, iz));
+            let by_column = (0..side).all(|ix| {
+                (0..side).all(|iz| {
+                    let r0 = g.rank[g.linear(ix, 0, iz)];
+                    col(ix, iz).all(|(x, y, z)| g.rank[g.linear(x, y, z)] == r0 + y as u32)
+                })
+            });
+            assert_eq!(by_column, columns);
+        }
+    }
 
     #[test]
     fn sort_groups_points_by_cell() {
