@@ -46,13 +46,24 @@ fn spread3(mut v: u64) -> u64 {
     v
 }
 
+/// Spread the low 32 bits of `v` two apart.
+fn spread2(mut v: u64) -> u64 {
+    v &= 0xffff_ffff;
+    v = (v | (v << 16)) & 0x0000_ffff_0000_ffff;
+    v = (v | (v << 8)) & 0x00ff_00ff_00ff_00ff;
+    v = (v | (v << 4)) & 0x0f0f_0f0f_0f0f_0f0f;
+    v = (v | (v << 2)) & 0x3333_3333_3333_3333;
+    v = (v | (v << 1)) & 0x5555_5555_5555_5555;
+    v
+}
+
 /// Columns (nx nz) from which the cells are ranked by column. Measured on the chute scenes
 /// (`bench scenes/scaling/chute_S.ron --tile-from RUN`, alternating with the Morton order):
 /// 1M (17,689 columns) 1.062 / 1.005 on one / two threads (6 pairs each against the
 /// committed binary; 1.025 / 1.025 in 4 pairs before), 256k (4,356) 1.003 / 1.004 on one
-/// thread; on chute25 (256 columns) the column
-/// order ran 1.011 / 0.967 on one / two threads (its two force blocks then meet on two full-
-/// height planes instead of one horizontal one), so small beds keep the 3-D Morton curve.
+/// thread; on chute25 (256 columns) the column order ran 1.011 / 0.967 on one / two
+/// threads (its two force blocks then meet on two full-height planes instead of one
+/// horizontal one), so small beds keep the 3-D Morton curve.
 pub const COLUMN_ORDER_FROM: usize = 4096;
 
 impl CellGrid {
@@ -105,8 +116,11 @@ impl CellGrid {
             for iy in 0..ny {
                 for iz in 0..nz {
                     for ix in 0..nx {
+                        // column: the 2-D Morton code above the layer (ny < 2^20: at most
+                        // 4 n / columns + 16 layers with n < 2^28 particles and at least
+                        // 4096 columns)
                         let code = if columns {
-                            ((spread3(ix as u64) | (spread3(iz as u64) << 1)) << 20) | iy as u64
+                            ((spread2(ix as u64) | (spread2(iz as u64) << 1)) << 20) | iy as u64
                         } else {
                             spread3(ix as u64)
                                 | (spread3(iy as u64) << 1)
@@ -217,6 +231,13 @@ mod tests {
                 })
             });
             assert_eq!(by_column, columns);
+            if columns {
+                // the columns follow a 2-D Morton curve: (0, 0), (1, 0), (0, 1), (1, 1), (2, 0)
+                let ny = g.ny as u32;
+                let first = |ix, iz| g.rank[g.linear(ix, 0, iz)] / ny;
+                let order = [(0, 0), (1, 0), (0, 1), (1, 1), (2, 0)].map(|(x, z)| first(x, z));
+                assert_eq!(order, [0, 1, 2, 3, 4]);
+            }
         }
     }
 

@@ -99,14 +99,7 @@ fn line_at(p: *const u8) {
 /// wrapping arithmetic and never dereferenced.
 #[inline(always)]
 fn line<T>(a: &[T], k: usize) {
-    #[cfg(target_arch = "x86_64")]
-    {
-        use std::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
-        // SAFETY: prefetch is a hint; it neither faults nor reads the data into registers.
-        unsafe { _mm_prefetch::<_MM_HINT_T0>(a.as_ptr().wrapping_add(k) as *const i8) };
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    let _ = (a, k);
+    line_at(a.as_ptr().wrapping_add(k) as *const u8);
 }
 
 /// Ask for the lines of particle j's x, v, ω (one 72 B record: two lines) and (offset `jf`
