@@ -439,7 +439,9 @@ fn small_block_impl<L: Law>(c: &Ctx, ss: &SsRefs, i0: usize, i1: usize, o: &mut 
             let touching = r.length_squared() < rs * rs;
             if history {
                 let h = o.hist.get_unchecked_mut(p - o.p0);
-                let keep = (touching as u64).wrapping_neg();
+                // opaque: a mask LLVM can see is 0 or all ones turns this store into a
+                // masked store (`vmaskmovpd` on AVX2), microcoded and slow on AMD Zen
+                let keep = opaque_mask((touching as u64).wrapping_neg());
                 *h = DVec3::new(
                     f64::from_bits(h.x.to_bits() & keep),
                     f64::from_bits(h.y.to_bits() & keep),
@@ -458,6 +460,27 @@ fn small_block_impl<L: Law>(c: &Ctx, ss: &SsRefs, i0: usize, i1: usize, o: &mut 
     if b.n > 0 {
         flush::<L>(&mut b, c, ss, o);
     }
+}
+
+/// `m` unchanged, but hidden from the optimiser (an empty `asm!` block, no instruction).
+///
+/// The scan masks each open pair's history with `ξ & m` (m = 0 or all ones) and stores it
+/// back. Knowing m is one of the two, LLVM rewrites that into a store of ξ's x, y under a mask
+/// (`vmaskmovpd` in the AVX2 build): a microcoded instruction on AMD Zen that took 25 % of
+/// the contact pass on a Zen 3 machine (2026-12-21: chute25 on one thread 7.5 × 10⁶ with it,
+/// 8.1 × 10⁶ with no SIMD at all). With m opaque the store is a plain one; the stored bits are
+/// the same.
+#[inline(always)]
+fn opaque_mask(m: u64) -> u64 {
+    #[allow(unused_mut)]
+    let mut m = m;
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: the block is empty: it reads and writes no memory and changes no flag; it only
+    // keeps the compiler from reasoning about m's value.
+    unsafe {
+        std::arch::asm!("/* {0} */", inout(reg) m, options(pure, nomem, nostack, preserves_flags));
+    }
+    m
 }
 
 /// A pair outside the small–small list (branch vector `r`, radii summing to `rs`, relative
