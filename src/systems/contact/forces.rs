@@ -967,3 +967,23 @@ pub fn time_kernel_batched(n: usize, reps: usize) -> f64 {
 unsafe fn kern512<L: Law>(b: &mut Batch, pp: &[PairParams]) {
     kernel_lanes::<L, true>(b, pp, 1e-5)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::opaque_mask;
+
+    #[test]
+    fn the_opaque_mask_passes_every_bit_through() {
+        for m in [0, u64::MAX, 1, 1 << 63, 0x0123_4567_89ab_cdef] {
+            assert_eq!(opaque_mask(std::hint::black_box(m)), m);
+        }
+        // as the scan uses it on a history component: all ones keeps it, zero clears it
+        let h = -1.25e-7_f64;
+        let keep = |t: bool| opaque_mask((t as u64).wrapping_neg());
+        assert_eq!(
+            f64::from_bits(h.to_bits() & keep(true)).to_bits(),
+            h.to_bits()
+        );
+        assert_eq!(f64::from_bits(h.to_bits() & keep(false)).to_bits(), 0);
+    }
+}
