@@ -467,9 +467,9 @@ fn small_block_impl<L: Law>(c: &Ctx, ss: &SsRefs, i0: usize, i1: usize, o: &mut 
 /// The scan masks each open pair's history with `ξ & m` (m = 0 or all ones) and stores it
 /// back. Knowing m is one of the two, LLVM rewrites that into a store of ξ's x, y under a mask
 /// (`vmaskmovpd` in the AVX2 build): a microcoded instruction on AMD Zen that took 25 % of
-/// the contact pass on a Zen 3 machine (2026-12-21: chute25 on one thread 7.5 × 10⁶ with it,
-/// 8.1 × 10⁶ with no SIMD at all). With m opaque the store is a plain one; the stored bits are
-/// the same.
+/// the contact pass on a Zen 3 machine (2026-12-21, chute25 on one thread: 7.6 × 10⁶
+/// particle-steps/s with it, 8.1 × 10⁶ with no SIMD at all, 11.6 × 10⁶ without it). With m
+/// opaque the store is a plain one; the stored bits are the same.
 #[inline(always)]
 fn opaque_mask(m: u64) -> u64 {
     #[allow(unused_mut)]
