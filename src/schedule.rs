@@ -8,6 +8,8 @@
 //!   contact                pair forces and torques (sphere–sphere, glued, walls)
 //!   tether                 F_y += −k_s (y − y0)             (only with an intruder)
 //!   integrate.kick         cross-block force shares, then v += F/m dt/2, ω += τ/I dt/2
+//!                          (inside the contact pass where each thread has one block:
+//!                          `systems::fused_end`)
 //! then, at their cadences (driven by the runner): probes → output → checkpoint.
 //! ```
 //!
@@ -20,7 +22,7 @@
 //! is chosen once and monomorphised; probes exist only if configured.
 
 use crate::sim::Sim;
-use crate::systems::{contact, gravity, integrate, tether};
+use crate::systems::{contact, fused_end, gravity, integrate, tether};
 
 /// One system of the physics step.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -93,6 +95,20 @@ pub fn run_system(sim: &mut Sim, s: System, diag: bool, fuse: bool) {
             let g = sim.model.gravity_at(sim.state.step);
             gravity::apply(&mut sim.state, &sim.model, g);
         }
+        System::Contact if fused_end::applies(sim, fuse, diag) => {
+            let g_next = sim.model.gravity_at(sim.state.step + 1);
+            fused_end::contact_and_finish(
+                &mut sim.state,
+                &mut sim.lists,
+                &sim.model,
+                &mut sim.forces,
+                g_next,
+            );
+            sim.ended = true;
+            let split = sim.forces.fused_split.iter().map(|s| s.0);
+            sim.timers.add_fused(t0.elapsed(), split);
+            return;
+        }
         System::Contact => contact::evaluate(
             sim.model.law,
             &mut sim.state,
@@ -103,6 +119,11 @@ pub fn run_system(sim: &mut Sim, s: System, diag: bool, fuse: bool) {
         ),
         System::Tether => {
             (sim.spring_force, sim.tether_y) = tether::apply(&mut sim.state, &sim.tethers)
+        }
+        // done by the contact pass
+        System::Kick if sim.ended => {
+            sim.ended = false;
+            return;
         }
         System::Kick => {
             let mode = if fuse {

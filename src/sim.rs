@@ -34,6 +34,9 @@ pub struct Sim {
     /// The next step's opening kick, drift and gravity are done (a fused step ended); the
     /// state is not synchronous and must not be observed.
     pub started: bool,
+    /// This step's end (kick, and the next step's start) was done by the contact pass
+    /// ([`crate::systems::fused_end`]); the schedule's kick is skipped once.
+    pub ended: bool,
     /// The intruder's height at the last force evaluation [m].
     pub tether_y: f64,
 }
@@ -78,6 +81,7 @@ impl Sim {
             spring_force: 0.0,
             inserted: None,
             started: false,
+            ended: false,
             tether_y: 0.0,
         }
     }

@@ -71,20 +71,35 @@ fn fused_steps_are_bit_identical_synchronized() {
 /// The parallel list build, contact pass and end-of-step pass against one thread, on a bed
 /// with contacts everywhere: blocks and pieces are fixed by the list, so every sum runs in
 /// the same order and 1, 2 and 3 threads agree to the bit (3 threads share the 2 force
-/// blocks unevenly: one thread has none).
+/// blocks unevenly: one thread has none). On 2 threads each thread has one block, and the
+/// contact pass does the end of step too (`systems::fused_end`), its far particles while the
+/// other block's contacts still run; with each rebuild test (MeanFlow sums the displacements
+/// piece by piece).
 #[test]
 fn fused_steps_are_bit_identical_for_1_2_and_3_threads() {
     let text = std::fs::read_to_string("scenes/scaling/chute_16k.ron").unwrap();
-    // the bottom of the falling lattice reaches the base and packs: contacts, cross-block
-    // shares and rebuilds
-    let run = |threads| stepped(&text, threads, |_| 4000);
-    let a = run(1);
-    assert!(a.state.n() >= 2 * 4096);
-    assert!(a.lists.rebuilds >= 2, "only {} rebuilds", a.lists.rebuilds);
-    for threads in [2, 3] {
-        let b = run(threads);
-        assert_eq!(b.lists.rebuilds, a.lists.rebuilds);
-        assert_same(&a, &b);
+    for rebuild in ["Advected", "MeanFlow", "Displacement"] {
+        let text = text.replacen(
+            "Neighbour(skin: 0.001)",
+            &format!("Neighbour(skin: 0.001, rebuild: {rebuild})"),
+            1,
+        );
+        assert!(text.contains(rebuild));
+        // the bottom of the falling lattice reaches the base and packs: contacts,
+        // cross-block shares and rebuilds
+        let run = |threads| stepped(&text, threads, |_| 4000);
+        let a = run(1);
+        assert!(a.state.n() >= 2 * 4096);
+        assert!(a.lists.rebuilds >= 2, "only {} rebuilds", a.lists.rebuilds);
+        assert_eq!(a.lists.ss.n_blocks(), 2);
+        for threads in [2, 3] {
+            let b = run(threads);
+            // the contact pass did the end of step on 2 threads only
+            let fused = b.forces.fused_split.len() == 2;
+            assert_eq!(fused, threads == 2, "{rebuild}, {threads} threads");
+            assert_eq!(b.lists.rebuilds, a.lists.rebuilds, "{rebuild}");
+            assert_same(&a, &b);
+        }
     }
 }
 

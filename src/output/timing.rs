@@ -38,6 +38,8 @@ pub struct ThreadSummary {
 pub struct Timers {
     pub secs: [f64; SECTIONS.len()],
     pub passes: [PassTimes; SECTIONS.len()],
+    /// The last pass of [`Self::add_fused`] (workspace).
+    fused: PassTimes,
 }
 
 impl Timers {
@@ -64,6 +66,37 @@ impl Timers {
     #[inline]
     pub fn add_passes(&mut self, name: &str) {
         crate::systems::team::drain_times(&mut self.passes[Self::index(name)]);
+    }
+    /// Account one pass that did the contacts and then the end of step
+    /// ([`crate::systems::fused_end`]), `wall` long, in which thread b's contacts took
+    /// `split[b].0` seconds and its wait for the other threads' contacts `split[b].1`: each
+    /// thread's busy time splits into contact and integrate (the wait is not busy: it shows
+    /// as imbalance); the slowest contact part, and the wake-up and join, go to contact's
+    /// wall time, the rest of the slowest part to integrate's.
+    pub fn add_fused(&mut self, wall: Duration, split: impl Iterator<Item = (f64, f64)> + Clone) {
+        let p = &mut self.fused;
+        p.clear();
+        crate::systems::team::drain_times(p);
+        let cmax = split.clone().fold(0.0, |m, s| s.0.max(m)).min(p.critical);
+        let rest = p.critical - cmax;
+        let (c, e) = (Self::index("contact"), Self::index("integrate"));
+        self.secs[c] += (wall.as_secs_f64() - rest).max(0.0);
+        self.secs[e] += rest;
+        let nt = p.busy.len();
+        for (k, wall_k, critical_k) in [(c, p.wall - rest, cmax), (e, rest, rest)] {
+            let q = &mut self.passes[k];
+            q.passes += p.passes;
+            q.wall += wall_k;
+            q.critical += critical_k;
+            if q.busy.len() < nt {
+                q.busy.resize(nt, 0.0);
+            }
+        }
+        for (b, (cb, wb)) in split.enumerate().take(nt) {
+            let cb = cb.min(p.busy[b]);
+            self.passes[c].busy[b] += cb;
+            self.passes[e].busy[b] += (p.busy[b] - cb - wb).max(0.0);
+        }
     }
     /// Threads of the widest parallel pass timed (0 when none ran on two or more).
     pub fn pass_threads(&self) -> usize {

@@ -12,7 +12,8 @@
 
 use crate::scene::resolve::Model;
 use crate::state::{Kin, State};
-use crate::systems::broadphase::pair_list::SsList;
+use crate::systems::broadphase::pair_list::{CrossShare, SsList};
+use crate::systems::broadphase::{Accum, RebuildView};
 use crate::systems::contact::prefetch;
 use crate::systems::team::{self, SharedMut};
 use glam::DVec3;
@@ -70,13 +71,25 @@ pub enum Finish {
 /// and its torque), block by block in list order: every particle's shares in the same order
 /// for any split of the particles.
 fn add_shares(ss: &SsList, a: usize, f: &mut [DVec3], t: &mut [DVec3]) {
+    add_shares_from(|b| &ss.shares[b].0, &ss.share_span, a, f, t)
+}
+
+/// [`add_shares`] from the share buffers `bufs(b)` of the blocks with partner spans `spans`.
+#[inline]
+pub(crate) fn add_shares_from<'s>(
+    bufs: impl Fn(usize) -> &'s [CrossShare],
+    spans: &[(u32, u32)],
+    a: usize,
+    f: &mut [DVec3],
+    t: &mut [DVec3],
+) {
     let b = a + f.len();
-    for (blk, &(lo, hi)) in ss.shares.iter().zip(&ss.share_span) {
+    for (blk, &(lo, hi)) in spans.iter().enumerate() {
         // a block whose partners all lie elsewhere is not read (it may be another core's)
         if hi as usize <= a || lo as usize >= b {
             continue;
         }
-        for s in &blk.0 {
+        for s in bufs(blk) {
             let j = s.j as usize;
             if j >= a && j < b {
                 f[j - a] -= s.f;
@@ -103,34 +116,164 @@ const FINISH_CHUNK: usize = 4096;
 const RECORDS_AHEAD: usize = 32;
 
 /// The pieces of the end-of-step pass over `n` particles (`ns` small ones in force blocks
-/// `bounds`): `pieces` their slot ranges in order, `first[b]` the first piece of block b,
-/// `first[nb]` that of the large particles, `first[nb + 1]` the count. Made at every list
-/// build (the blocks change only there).
+/// `bounds`, block b' reading and sending shares to the slots `spans[b']`): `pieces` their
+/// slot ranges in order, `near[k]` whether piece k lies in another block's span (its
+/// particles may get cross shares, and another block's contacts read their x, v, ω), the
+/// rest of each block being *far* (nothing but its own block touches it); `first[b]` the
+/// first piece of block b, `first[nb]` that of the large particles, `first[nb + 1]` the
+/// count. Made at every list build (the blocks change only there), from the lists alone, so
+/// the pieces, and the grouping of the MeanFlow sum by piece, are the same for every thread
+/// count and whether or not the far pieces are done in the contact pass
+/// ([`FusedEnd`]).
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn plan(
     bounds: &[u32],
+    spans: &[(u32, u32)],
     ns: usize,
     n: usize,
     pieces: &mut Vec<(u32, u32)>,
     first: &mut Vec<u32>,
+    near: &mut Vec<bool>,
+    tmp: &mut Vec<(u32, u32)>,
 ) {
     assert!(bounds.len() >= 2 && bounds.last() == Some(&(ns as u32)));
     pieces.clear();
     first.clear();
-    let cut = |a: usize, b: usize, pieces: &mut Vec<(u32, u32)>| {
+    near.clear();
+    let mut cut = |a: usize, b: usize, is_near: bool, pieces: &mut Vec<(u32, u32)>| {
         let mut s = a;
         while s < b {
             let e = (s + FINISH_CHUNK).min(b);
             pieces.push((s as u32, e as u32));
+            near.push(is_near);
             s = e;
         }
     };
-    for w in bounds.windows(2) {
+    let nb = bounds.len() - 1;
+    for b in 0..nb {
         first.push(pieces.len() as u32);
-        cut(w[0] as usize, w[1] as usize, pieces);
+        let (i0, i1) = (bounds[b] as usize, bounds[b + 1] as usize);
+        // the other blocks' spans inside this one, in slot order, merged
+        tmp.clear();
+        tmp.extend(spans.iter().enumerate().filter_map(|(o, &(lo, hi))| {
+            let (lo, hi) = ((lo as usize).max(i0), (hi as usize).min(i1));
+            (o != b && lo < hi).then_some((lo as u32, hi as u32))
+        }));
+        tmp.sort_unstable();
+        let mut at = i0;
+        let mut k = 0;
+        while k < tmp.len() {
+            let (lo, mut hi) = (tmp[k].0 as usize, tmp[k].1 as usize);
+            k += 1;
+            while k < tmp.len() && tmp[k].0 as usize <= hi {
+                hi = hi.max(tmp[k].1 as usize);
+                k += 1;
+            }
+            let lo = lo.max(at);
+            cut(at, lo, false, pieces);
+            cut(lo, hi, true, pieces);
+            at = at.max(hi);
+        }
+        cut(at, i1, false, pieces);
     }
     first.push(pieces.len() as u32);
-    cut(ns, n, pieces);
+    cut(ns, n, true, pieces);
     first.push(pieces.len() as u32);
+}
+
+/// What the end-of-step update of one particle needs besides its own arrays.
+pub(crate) struct Update<'a> {
+    im: &'a [f64],
+    ii: &'a [f64],
+    mass: &'a [f64],
+    h: f64,
+    dt: f64,
+    mode: Finish,
+    kind: crate::scene::schema::Rebuild,
+    t_next: f64,
+    ahead: bool,
+    test: RebuildView<'a>,
+}
+
+impl<'a> Update<'a> {
+    pub(crate) fn new(
+        model: &'a Model,
+        mode: Finish,
+        test: RebuildView<'a>,
+        t_next: f64,
+        ahead: bool,
+    ) -> Self {
+        let (im, ii) = per_species(model);
+        Update {
+            im,
+            ii,
+            mass: &model.sp_mass,
+            h: 0.5 * model.dt,
+            dt: model.dt,
+            mode,
+            kind: model.rebuild,
+            t_next,
+            ahead,
+            test,
+        }
+    }
+
+    /// The update of the particles `[a0, a0 + f.len())`: records read from `src` (whole
+    /// array) and written to `dst` (the piece's records), or in place in `dst` when `src` is
+    /// `None`; returns the piece's part of the rebuild test.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn piece(
+        &self,
+        a0: usize,
+        src: Option<&[Kin]>,
+        dst: &mut [Kin],
+        f: &mut [DVec3],
+        t: &mut [DVec3],
+        species: &[u8],
+        x_ref: &[DVec3],
+    ) -> Accum {
+        let mut acc = Accum::default();
+        if self.mode == Finish::Gather {
+            return acc;
+        }
+        let n = dst.len();
+        let (f, t) = (&mut f[..n], &mut t[..n]);
+        let (sp_of, x_ref) = (&species[a0..a0 + n], &x_ref[a0..a0 + n]);
+        let src = src.map(|s| &s[a0..a0 + n]);
+        let (im, ii, h, dt) = (self.im, self.ii, self.h, self.dt);
+        for k in 0..n {
+            let mut q = match src {
+                Some(s) => {
+                    if self.ahead {
+                        prefetch::record(s, k + RECORDS_AHEAD);
+                    }
+                    s[k]
+                }
+                None => {
+                    if self.ahead {
+                        prefetch::record(dst, k + RECORDS_AHEAD);
+                    }
+                    dst[k]
+                }
+            };
+            let sp = sp_of[k] as usize;
+            let (fk, tk) = (f[k], t[k]);
+            q.v += fk * (im[sp] * h);
+            q.w += tk * (ii[sp] * h);
+            if let Finish::KickAndStart { g_next } = self.mode {
+                q.v += fk * (im[sp] * h);
+                q.w += tk * (ii[sp] * h);
+                q.x += q.v * dt;
+                f[k] = g_next * self.mass[sp];
+                t[k] = DVec3::ZERO;
+                self.test
+                    .accumulate(self.kind, a0 + k, q.x - x_ref[k], self.t_next, &mut acc);
+            }
+            dst[k] = q;
+        }
+        acc
+    }
 }
 
 /// The end of a step: cross-block force shares, half kick, and optionally the next step's
@@ -141,15 +284,10 @@ pub fn finish(
     model: &Model,
     mode: Finish,
 ) {
-    use crate::systems::broadphase::Accum;
-    let (im, ii) = per_species(model);
-    let h = 0.5 * model.dt;
-    let dt = model.dt;
     let n = st.n();
     let ns = st.n_small;
     let kind = model.rebuild;
     let t_next = lists.elapsed(st.step + 1);
-    let mass = &model.sp_mass;
     let State {
         kin,
         f,
@@ -170,37 +308,14 @@ pub fn finish(
     );
     let ss = &lists.ss;
     // ahead where the contact scan prefetches too (the particles outgrow the caches)
-    let ahead = lists.prefetch_on(n);
-    let lists_ref: &crate::systems::broadphase::Lists = lists;
-    let piece = |a0: usize, kin: &mut [Kin], f: &mut [DVec3], t: &mut [DVec3]| -> Accum {
-        let mut acc = Accum::default();
-        if mode == Finish::Gather {
-            return acc;
-        }
-        let n = kin.len();
-        let (f, t) = (&mut f[..n], &mut t[..n]);
-        let (sp_of, x_ref) = (&species[a0..a0 + n], &x_ref[a0..a0 + n]);
-        for k in 0..n {
-            if ahead {
-                prefetch::record(kin, k + RECORDS_AHEAD);
-            }
-            let sp = sp_of[k] as usize;
-            let mut q = kin[k];
-            let (fk, tk) = (f[k], t[k]);
-            q.v += fk * (im[sp] * h);
-            q.w += tk * (ii[sp] * h);
-            if let Finish::KickAndStart { g_next } = mode {
-                q.v += fk * (im[sp] * h);
-                q.w += tk * (ii[sp] * h);
-                q.x += q.v * dt;
-                f[k] = g_next * mass[sp];
-                t[k] = DVec3::ZERO;
-                lists_ref.accumulate(kind, a0 + k, q.x - x_ref[k], t_next, &mut acc);
-            }
-            kin[k] = q;
-        }
-        acc
-    };
+    let up = Update::new(
+        model,
+        mode,
+        lists.rebuild_view(),
+        t_next,
+        lists.prefetch_on(n),
+    );
+    let (species, x_ref) = (&species[..], &x_ref[..]);
     // one partial accumulation per piece, merged in piece order
     parts.clear();
     parts.resize(pieces.len(), Accum::default());
@@ -235,8 +350,15 @@ pub fn finish(
                 // SAFETY: pieces are disjoint particle ranges within n, and piece k's
                 // partial sum is written by the one thread that does piece k.
                 unsafe {
-                    pp.slice(k, k + 1)[0] =
-                        piece(a, kp.slice(a, b), fp.slice(a, b), tp.slice(a, b));
+                    pp.slice(k, k + 1)[0] = up.piece(
+                        a,
+                        None,
+                        kp.slice(a, b),
+                        fp.slice(a, b),
+                        tp.slice(a, b),
+                        species,
+                        x_ref,
+                    );
                 }
             }
         });
@@ -244,7 +366,15 @@ pub fn finish(
         add_shares(ss, 0, &mut f[..ns], &mut t[..ns]);
         for (k, p) in parts.iter_mut().enumerate() {
             let (a, b) = (pieces[k].0 as usize, pieces[k].1 as usize);
-            *p = piece(a, &mut kin[a..b], &mut f[a..b], &mut t[a..b]);
+            *p = up.piece(
+                a,
+                None,
+                &mut kin[a..b],
+                &mut f[a..b],
+                &mut t[a..b],
+                species,
+                x_ref,
+            );
         }
     }
     let mut total = Accum::default();
@@ -255,5 +385,112 @@ pub fn finish(
     if matches!(mode, Finish::KickAndStart { .. }) {
         let r = lists.decide(kind, &total, n, t_next);
         lists.set_precomputed(r);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    /// Whether slot `i` of block `b` lies in another block's span.
+    fn in_other_span(i: usize, b: usize, spans: &[(u32, u32)]) -> bool {
+        spans
+            .iter()
+            .enumerate()
+            .any(|(o, &(lo, hi))| o != b && (lo as usize..hi as usize).contains(&i))
+    }
+
+    fn check(bounds: &[u32], spans: &[(u32, u32)], n: usize) -> (Vec<(u32, u32)>, Vec<bool>) {
+        let ns = *bounds.last().unwrap() as usize;
+        let (mut pieces, mut first, mut near, mut tmp) = (vec![], vec![], vec![], vec![]);
+        plan(
+            bounds,
+            spans,
+            ns,
+            n,
+            &mut pieces,
+            &mut first,
+            &mut near,
+            &mut tmp,
+        );
+        let nb = bounds.len() - 1;
+        assert_eq!((first.len(), near.len()), (nb + 2, pieces.len()));
+        // the pieces tile [0, n) in order, none longer than a chunk, each within one block
+        let mut at = 0;
+        for (k, &(a, e)) in pieces.iter().enumerate() {
+            assert!(
+                a as usize == at && e > a && (e - a) as usize <= FINISH_CHUNK,
+                "{k}"
+            );
+            at = e as usize;
+        }
+        assert_eq!(at, n);
+        for b in 0..nb {
+            let ks = first[b] as usize..first[b + 1] as usize;
+            let (i0, i1) = (bounds[b], bounds[b + 1]);
+            assert!(ks.clone().all(|k| pieces[k].0 >= i0 && pieces[k].1 <= i1));
+            // a piece is near exactly when every one of its slots is in another block's
+            // span, far when none is
+            for k in ks {
+                for i in pieces[k].0 as usize..pieces[k].1 as usize {
+                    assert_eq!(in_other_span(i, b, spans), near[k], "block {b} slot {i}");
+                }
+            }
+        }
+        // the large particles: near (the serial pass reaches them), after the blocks
+        let large = first[nb] as usize..first[nb + 1] as usize;
+        assert!(large.clone().all(|k| near[k] && pieces[k].0 as usize >= ns));
+        assert_eq!(large.is_empty(), n == ns);
+        (pieces, near)
+    }
+
+    #[test]
+    fn two_blocks_split_into_far_and_near_pieces() {
+        // block 0's partners at the bottom of block 1, block 1's at the top of block 0
+        let (pieces, near) = check(&[0, 10000, 20000], &[(10000, 10500), (9800, 10000)], 20010);
+        let got: Vec<_> = pieces
+            .iter()
+            .zip(&near)
+            .map(|(p, &m)| (p.0, p.1, m))
+            .collect();
+        assert_eq!(
+            got,
+            vec![
+                (0, 4096, false),
+                (4096, 8192, false),
+                (8192, 9800, false),
+                (9800, 10000, true),
+                (10000, 10500, true),
+                (10500, 14596, false),
+                (14596, 18692, false),
+                (18692, 20000, false),
+                (20000, 20010, true),
+            ]
+        );
+    }
+
+    #[test]
+    fn overlapping_and_empty_spans_give_exact_near_ranges() {
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(3);
+        for _ in 0..200 {
+            let nb = rng.random_range(1..6usize);
+            let mut bounds: Vec<u32> = (0..nb - 1).map(|_| rng.random_range(0..30000)).collect();
+            bounds.push(0);
+            bounds.push(30000);
+            bounds.sort_unstable();
+            let spans: Vec<(u32, u32)> = (0..nb)
+                .map(|_| {
+                    if rng.random_bool(0.2) {
+                        (u32::MAX, 0) // no cross entries
+                    } else {
+                        let a = rng.random_range(0..30000);
+                        (a, (a + rng.random_range(1..12000)).min(30000))
+                    }
+                })
+                .collect();
+            let large = if rng.random_bool(0.5) { 0 } else { 5000 };
+            check(&bounds, &spans, 30000 + large);
+        }
     }
 }

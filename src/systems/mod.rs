@@ -2,6 +2,7 @@
 
 pub mod broadphase;
 pub mod contact;
+pub mod fused_end;
 pub mod gravity;
 pub mod integrate;
 pub mod team;

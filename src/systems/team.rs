@@ -118,7 +118,7 @@ impl PassTimes {
         }
     }
 
-    fn clear(&mut self) {
+    pub fn clear(&mut self) {
         self.passes = 0;
         self.wall = 0.0;
         self.critical = 0.0;
@@ -142,6 +142,30 @@ pub fn drain_times(into: &mut PassTimes) {
 /// Threads a pass started here runs on.
 pub fn threads() -> usize {
     rayon::current_num_threads().max(1)
+}
+
+/// Threads a pass started here runs on *concurrently*: [`threads`], or 1 inside a pass
+/// (whose nested passes run their parts one after the other on the calling thread).
+pub fn concurrent() -> usize {
+    if IN_PASS.with(|p| p.get()) {
+        1
+    } else {
+        threads()
+    }
+}
+
+/// Wait inside a pass until `count` reaches `n` (Acquire: what the other parts wrote before
+/// their Release increments is visible after), spinning, then yielding the core like the
+/// team's join. Only in a pass whose parts run concurrently ([`concurrent`]).
+pub fn wait_for(count: &AtomicUsize, n: usize) {
+    let t0 = Instant::now();
+    while count.load(Ordering::Acquire) < n {
+        if t0.elapsed() < SPIN_HOT {
+            std::hint::spin_loop();
+        } else {
+            std::thread::yield_now();
+        }
+    }
 }
 
 /// Items (particles, list rows) from which a rebuild pass runs on the team rather than on

@@ -125,6 +125,58 @@ impl Accum {
     }
 }
 
+/// The per-particle inputs of the rebuild test (see [`Lists::needs_rebuild`]).
+#[derive(Debug, Clone, Copy)]
+pub struct RebuildView<'a> {
+    pub near: &'a [bool],
+    pub u_adv: &'a [f64],
+    pub common: DVec3,
+}
+
+/// The rebuild test's inputs while out of the lists ([`Lists::take_rebuild_inputs`]).
+#[derive(Debug)]
+pub struct RebuildInputs {
+    near: Vec<bool>,
+    u_adv: Vec<f64>,
+    common: DVec3,
+}
+
+impl RebuildInputs {
+    pub fn view(&self) -> RebuildView<'_> {
+        RebuildView {
+            near: &self.near,
+            u_adv: &self.u_adv,
+            common: self.common,
+        }
+    }
+}
+
+impl RebuildView<'_> {
+    /// Add particle `a` with displacement `d` = x − x_ref to the rebuild test.
+    #[inline(always)]
+    pub fn accumulate(&self, kind: Rebuild, a: usize, d: DVec3, t: f64, acc: &mut Accum) {
+        match kind {
+            Rebuild::Displacement => acc.m = acc.m.max(d.length_squared()),
+            Rebuild::MeanFlow => {
+                acc.sum += d;
+                acc.m = acc.m.max((d - self.common).length_squared());
+                if self.near[a] {
+                    acc.near = acc.near.max(d.length_squared());
+                }
+                acc.ydev = acc.ydev.max(d.y.abs());
+            }
+            Rebuild::Advected => {
+                let dx = d.x - self.u_adv[a] * t;
+                acc.m = acc.m.max(dx * dx + d.y * d.y + d.z * d.z);
+                if self.near[a] {
+                    acc.near = acc.near.max(d.length_squared());
+                }
+                acc.ydev = acc.ydev.max(d.y.abs());
+            }
+        }
+    }
+}
+
 /// Threads for a pass over `rows` list rows: the team when it is [`team::worth`] it.
 fn rows_threads(rows: usize) -> usize {
     if team::worth(rows) {
@@ -201,6 +253,13 @@ pub struct Lists {
     /// made at each build (workspace, see `integrate::plan`).
     pub finish_pieces: Vec<(u32, u32)>,
     pub finish_first: Vec<u32>,
+    /// Per piece: whether it is *near* (see `integrate::plan`).
+    pub finish_near: Vec<bool>,
+    /// The x, v, ω records the fused end-of-step pass writes while the contact pass still
+    /// reads the current ones (swapped with the state's after it; workspace).
+    pub kin_next: Vec<crate::state::Kin>,
+    /// Workspace of `integrate::plan`.
+    span_tmp: Vec<(u32, u32)>,
 }
 
 impl Lists {
@@ -469,10 +528,13 @@ impl Lists {
         }
         crate::systems::integrate::plan(
             &self.ss.block_start,
+            &self.ss.share_span,
             ns,
             st.n(),
             &mut self.finish_pieces,
             &mut self.finish_first,
+            &mut self.finish_near,
+            &mut self.span_tmp,
         );
         self.mark_near(st, model);
         self.common = DVec3::ZERO;
@@ -579,25 +641,31 @@ impl Lists {
     /// Add particle `a` with displacement `d` = x − x_ref to the rebuild test.
     #[inline(always)]
     pub fn accumulate(&self, kind: Rebuild, a: usize, d: DVec3, t: f64, acc: &mut Accum) {
-        match kind {
-            Rebuild::Displacement => acc.m = acc.m.max(d.length_squared()),
-            Rebuild::MeanFlow => {
-                acc.sum += d;
-                acc.m = acc.m.max((d - self.common).length_squared());
-                if self.near[a] {
-                    acc.near = acc.near.max(d.length_squared());
-                }
-                acc.ydev = acc.ydev.max(d.y.abs());
-            }
-            Rebuild::Advected => {
-                let dx = d.x - self.u_adv[a] * t;
-                acc.m = acc.m.max(dx * dx + d.y * d.y + d.z * d.z);
-                if self.near[a] {
-                    acc.near = acc.near.max(d.length_squared());
-                }
-                acc.ydev = acc.ydev.max(d.y.abs());
-            }
+        self.rebuild_view().accumulate(kind, a, d, t, acc)
+    }
+
+    /// What the rebuild test reads per particle, borrowed apart from the rest of the lists.
+    pub fn rebuild_view(&self) -> RebuildView<'_> {
+        RebuildView {
+            near: &self.near,
+            u_adv: &self.u_adv,
+            common: self.common,
         }
+    }
+
+    /// The per-particle inputs of the rebuild test taken out of the lists (for a pass that
+    /// borrows the lists mutably meanwhile); [`Self::put_rebuild_inputs`] puts them back.
+    pub fn take_rebuild_inputs(&mut self) -> RebuildInputs {
+        RebuildInputs {
+            near: std::mem::take(&mut self.near),
+            u_adv: std::mem::take(&mut self.u_adv),
+            common: self.common,
+        }
+    }
+
+    pub fn put_rebuild_inputs(&mut self, r: RebuildInputs) {
+        self.near = r.near;
+        self.u_adv = r.u_adv;
     }
 
     /// The verdict of the rebuild test from the accumulated particles (updates the MeanFlow

@@ -28,7 +28,18 @@ use crate::state::{Kin, State};
 use crate::systems::broadphase::Lists;
 use crate::systems::broadphase::large::{ExtraPair, WallPair, wall_distance};
 use crate::systems::broadphase::pair_list::{CrossShare, J_MASK};
-use crate::systems::team::{self, SharedMut};
+use crate::systems::fused_end::{BlockArrays, FusedEnd};
+use crate::systems::team::{self, Padded, SharedMut};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::Instant;
+
+/// Counts its block as done when dropped (also on unwinding).
+struct Arrive<'a>(&'a AtomicUsize);
+impl Drop for Arrive<'_> {
+    fn drop(&mut self) {
+        self.0.fetch_add(1, Ordering::Release);
+    }
+}
 use glam::DVec3;
 
 /// What a recorded contact's partner is.
@@ -92,6 +103,11 @@ impl Diag {
 pub struct ForceWork {
     /// One per block, plus one for the serial pass (last).
     pub diags: Vec<Diag>,
+    /// Per block of the last pass with the end of step ([`crate::systems::fused_end`]):
+    /// seconds of its contacts, and of its wait for the other blocks' contacts.
+    pub fused_split: Vec<Padded<(f64, f64)>>,
+    /// Blocks whose contacts are done, in a pass with the end of step.
+    blocks_done: AtomicUsize,
     /// Force exerted by the particles on the glued spheres, last evaluation [N].
     pub glued_reaction: DVec3,
     /// Force exerted by the particles on each wall, last evaluation [N].
@@ -695,6 +711,7 @@ pub fn compute<L: Law>(
     model: &Model,
     work: &mut ForceWork,
     diag: bool,
+    end: Option<&FusedEnd>,
 ) {
     let nblocks = lists.ss.n_blocks();
     if work.diags.len() != nblocks + 1 {
@@ -719,6 +736,7 @@ pub fn compute<L: Law>(
         radius,
         species,
         glued,
+        x_ref,
         ..
     } = st;
     debug_assert!(
@@ -807,7 +825,47 @@ pub fn compute<L: Law>(
         block_walls::<L>(&c, &mut o);
     };
     let (block_diags, _) = work.diags.split_at_mut(nblocks);
-    if nblocks > 1 {
+    if let Some(end) = end {
+        // one block per thread (`fused_end::applies`): contacts, far end of step, all
+        // blocks' contacts done, near end of step
+        assert!(team::concurrent() == nblocks && !diag);
+        let arrays = BlockArrays {
+            kin,
+            species,
+            x_ref,
+            f: fp,
+            t: tp,
+            shares: shp,
+            spans: &ss.share_span,
+        };
+        work.fused_split.resize_with(nblocks, Padded::default);
+        let (dp, sp) = (
+            SharedMut::new(block_diags),
+            SharedMut::new(&mut work.fused_split[..]),
+        );
+        let done = &work.blocks_done;
+        done.store(0, Ordering::Relaxed);
+        team::run(&|b, _| {
+            let t0 = Instant::now();
+            {
+                // arrives even if the block panics, so the others do not wait forever
+                let _arrive = Arrive(done);
+                // SAFETY: thread b alone runs block b and writes diag b.
+                run_block(b, unsafe { &mut dp.slice(b, b + 1)[0] });
+                let t1 = t0.elapsed();
+                // SAFETY: block b's particles are this thread's, their contacts done.
+                unsafe { end.block(b, false, &arrays) };
+                // SAFETY: written by this thread alone.
+                unsafe { sp.slice(b, b + 1)[0].0.0 = t1.as_secs_f64() };
+            }
+            let tw = Instant::now();
+            team::wait_for(done, nblocks);
+            // SAFETY: written by this thread alone.
+            unsafe { sp.slice(b, b + 1)[0].0.1 = tw.elapsed().as_secs_f64() };
+            // SAFETY: every block's contacts and shares are done (Acquire in `wait_for`).
+            unsafe { end.block(b, true, &arrays) };
+        });
+    } else if nblocks > 1 {
         let dp = SharedMut::new(block_diags);
         team::run_items(nblocks, &|b| {
             // SAFETY: each block runs once per pass, and block b alone writes diag b.

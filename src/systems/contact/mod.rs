@@ -32,6 +32,31 @@ pub fn evaluate(
     work: &mut ForceWork,
     diag: bool,
 ) {
+    dispatch(spec, st, lists, model, work, diag, None)
+}
+
+/// [`evaluate`] with the end of step of each block done on its thread
+/// ([`crate::systems::fused_end`]; no diagnostics).
+pub fn evaluate_with_end(
+    spec: LawSpec,
+    st: &mut State,
+    lists: &mut Lists,
+    model: &Model,
+    work: &mut ForceWork,
+    end: &crate::systems::fused_end::FusedEnd,
+) {
+    dispatch(spec, st, lists, model, work, false, Some(end))
+}
+
+fn dispatch(
+    spec: LawSpec,
+    st: &mut State,
+    lists: &mut Lists,
+    model: &Model,
+    work: &mut ForceWork,
+    diag: bool,
+    end: Option<&crate::systems::fused_end::FusedEnd>,
+) {
     use damping_eq8::Eq8Damping as DE;
     use damping_linear::LinearDamping as DL;
     use damping_none::NoDamping as DN;
@@ -43,9 +68,9 @@ pub fn evaluate(
     macro_rules! sync {
         ($n:ty, $d:ty, $t:ty) => {
             if spec.sync {
-                forces::compute::<LawOf<$n, $d, $t, true>>(st, lists, model, work, diag)
+                forces::compute::<LawOf<$n, $d, $t, true>>(st, lists, model, work, diag, end)
             } else {
-                forces::compute::<LawOf<$n, $d, $t, false>>(st, lists, model, work, diag)
+                forces::compute::<LawOf<$n, $d, $t, false>>(st, lists, model, work, diag, end)
             }
         };
     }

@@ -1,0 +1,184 @@
+//! The contact pass and the end of the step as one parallel pass, where each thread has
+//! exactly one force block (chute25 on two threads).
+//!
+//! Separately, the contact pass (blocks) and the end-of-step pass (cross shares, closing
+//! kick, next step's opening kick, drift, gravity and rebuild test: [`integrate::finish`])
+//! each end in a join, so a step costs max(contact) + max(end of step) over the threads.
+//! The blocks are placed at equal contact work, so the dilute top block has more particles
+//! and its thread more end-of-step work: the join after the contacts makes the other thread
+//! wait once for nothing. Here each thread, right after its block's contacts, does the end of
+//! step of its block's *far* particles (those no other block reads or sends shares to, see
+//! [`integrate::plan`]) while the other threads are still on their contacts, then waits for
+//! all blocks, then does its *near* particles (their shares added first). With the block
+//! boundary placed at equal contact + end-of-step work
+//! ([`crate::systems::broadphase::pair_list`]'s `PARTICLE_WORK`), the step then costs about
+//! the mean of the threads' sums.
+//!
+//! The far particles' new x, v, ω go to a second record array (`Lists::kin_next`, swapped
+//! with the state's after the pass), since other blocks' contact scans still read the current
+//! records; forces and torques are the block's own. Every particle gets the same operations
+//! in the same order as in [`integrate::finish`] (shares in block order, then the update),
+//! the pieces and their partial rebuild tests are those of the unfused pass, merged in piece
+//! order: the results are bit-identical to the unfused step and to any thread count.
+//!
+//! Used only where it applies: a fused step (nothing observes the state), no tether between
+//! contact and kick, no diagnostics, no large particles or serial-pass pairs (those are
+//! evaluated after all blocks), one block per thread on a team of two or more. On many
+//! blocks per thread (the large beds) it was measured to lose (docs/performance-log.md: the
+//! second pass over scattered boundary particles costs more than the far ones save).
+
+use crate::scene::resolve::Model;
+use crate::sim::Sim;
+use crate::state::{Kin, State};
+use crate::systems::broadphase::pair_list::CrossShare;
+use crate::systems::broadphase::{Accum, Lists};
+use crate::systems::contact::forces::ForceWork;
+use crate::systems::integrate::{self, Finish, Update};
+use crate::systems::team::{self, Padded, SharedMut};
+use glam::DVec3;
+
+/// The end-of-step inputs taken out of the lists for the pass (the contact pass borrows the
+/// lists mutably), put back after it.
+struct Taken {
+    pieces: Vec<(u32, u32)>,
+    first: Vec<u32>,
+    near: Vec<bool>,
+    kin_next: Vec<Kin>,
+    parts: Vec<Accum>,
+}
+
+/// The end of step of one block, for the contact pass to call on the block's thread.
+pub struct FusedEnd<'a> {
+    up: Update<'a>,
+    pieces: &'a [(u32, u32)],
+    first: &'a [u32],
+    near: &'a [bool],
+    kin_next: SharedMut<Kin>,
+    parts: SharedMut<Accum>,
+}
+
+/// What the contact pass lends the end of step of a block: the arrays it reads, the
+/// forces and torques, the blocks' share buffers and partner spans.
+pub struct BlockArrays<'a> {
+    pub kin: &'a [Kin],
+    pub species: &'a [u8],
+    pub x_ref: &'a [DVec3],
+    pub f: SharedMut<DVec3>,
+    pub t: SharedMut<DVec3>,
+    pub shares: SharedMut<Padded<Vec<CrossShare>>>,
+    pub spans: &'a [(u32, u32)],
+}
+
+impl FusedEnd<'_> {
+    /// The far (`near` false) or near pieces of block `b`.
+    ///
+    /// # Safety
+    /// Block `b`'s particles must be the caller's alone, with its contacts done; for the
+    /// near pieces every block's contacts must be done (and their shares visible to this
+    /// thread) and no thread may still write a share buffer.
+    pub unsafe fn block(&self, b: usize, near: bool, a: &BlockArrays) {
+        for k in self.first[b] as usize..self.first[b + 1] as usize {
+            if self.near[k] != near {
+                continue;
+            }
+            let (p0, p1) = (self.pieces[k].0 as usize, self.pieces[k].1 as usize);
+            // SAFETY: pieces are disjoint slot ranges of block b (the caller's), piece k's
+            // partial test has one writer, and the share buffers are read-only by now.
+            unsafe {
+                let (f, t) = (a.f.slice(p0, p1), a.t.slice(p0, p1));
+                if near {
+                    let nb = a.spans.len();
+                    let bufs = a.shares.slice(0, nb);
+                    integrate::add_shares_from(|o| &bufs[o].0, a.spans, p0, f, t);
+                }
+                self.parts.slice(k, k + 1)[0] = self.up.piece(
+                    p0,
+                    Some(a.kin),
+                    self.kin_next.slice(p0, p1),
+                    f,
+                    t,
+                    a.species,
+                    a.x_ref,
+                );
+            }
+        }
+    }
+}
+
+/// Whether the coming contact pass of `sim` can do the end of step too (see the module doc):
+/// a fused step (`fuse`) without a tether, one block per thread on a team that runs its parts
+/// concurrently, no large particles and no serial-pass pairs.
+pub fn applies(sim: &Sim, fuse: bool, diag: bool) -> bool {
+    let (l, st) = (&sim.lists, &sim.state);
+    let nb = l.ss.n_blocks();
+    fuse && !diag
+        && l.built
+        && !sim
+            .schedule
+            .systems
+            .contains(&crate::schedule::System::Tether)
+        && nb >= 2
+        && team::concurrent() == nb
+        && st.n() == st.n_small
+        && l.glued_start.last().map(|&g| g as usize) == Some(l.extra.len())
+        && l.wall_start.last().map(|&w| w as usize) == Some(l.walls.len())
+        && l.finish_first.len() == nb + 2
+}
+
+/// The contact pass with the end of step (mode [`Finish::KickAndStart`] with `g_next`) of
+/// every block on its thread; the caller has checked [`applies`]. The partial times of the
+/// threads are left in `forces.fused_split`.
+pub fn contact_and_finish(
+    st: &mut State,
+    lists: &mut Lists,
+    model: &Model,
+    forces: &mut ForceWork,
+    g_next: DVec3,
+) {
+    let n = st.n();
+    let t_next = lists.elapsed(st.step + 1);
+    let mut w = Taken {
+        pieces: std::mem::take(&mut lists.finish_pieces),
+        first: std::mem::take(&mut lists.finish_first),
+        near: std::mem::take(&mut lists.finish_near),
+        kin_next: std::mem::take(&mut lists.kin_next),
+        parts: std::mem::take(&mut lists.finish_parts),
+    };
+    assert!(w.pieces.last().map_or(0, |p| p.1 as usize) == n && w.near.len() == w.pieces.len());
+    // every record is written by the pass: only a grown tail is filled here
+    w.kin_next.truncate(n);
+    w.kin_next.resize(n, Kin::default());
+    w.parts.clear();
+    w.parts.resize(w.pieces.len(), Accum::default());
+    let view = lists.take_rebuild_inputs();
+    {
+        let end = FusedEnd {
+            up: Update::new(
+                model,
+                Finish::KickAndStart { g_next },
+                view.view(),
+                t_next,
+                lists.prefetch_on(n),
+            ),
+            pieces: &w.pieces,
+            first: &w.first,
+            near: &w.near,
+            kin_next: SharedMut::new(&mut w.kin_next),
+            parts: SharedMut::new(&mut w.parts),
+        };
+        crate::systems::contact::evaluate_with_end(model.law, st, lists, model, forces, &end);
+    }
+    lists.put_rebuild_inputs(view);
+    std::mem::swap(&mut st.kin, &mut w.kin_next);
+    let mut total = Accum::default();
+    for p in &w.parts {
+        total.merge(p);
+    }
+    let r = lists.decide(model.rebuild, &total, n, t_next);
+    lists.set_precomputed(r);
+    lists.finish_pieces = w.pieces;
+    lists.finish_first = w.first;
+    lists.finish_near = w.near;
+    lists.kin_next = w.kin_next;
+    lists.finish_parts = w.parts;
+}
