@@ -46,6 +46,9 @@ pub struct BenchResult {
     /// Whether the contact scan prefetched its partners (large scenes, see
     /// `systems::contact::prefetch`).
     pub prefetch: bool,
+    /// Timed steps whose end of step the contact pass did (one force block per thread, see
+    /// `systems::fused_end`).
+    pub end_in_contact_steps: u64,
     /// Per section with parallel passes (two or more threads): the passes' wall time, their
     /// critical path (Σ of the slowest part per pass) and each thread's busy time [s].
     pub thread_times: std::collections::BTreeMap<String, ThreadTimes>,
@@ -121,6 +124,7 @@ pub fn bench(sim: &mut Sim, steps: u64, ab_prefetch: bool) -> BenchResult {
     let every = sim.scene.watchdog.every.max(1);
     sim.timers.reset();
     let r0 = sim.lists.rebuilds;
+    let fused0 = sim.forces.fused_passes;
     let t_start = sim.time();
     let mut contacts = 0u64;
     let mut samples = 0u64;
@@ -197,6 +201,7 @@ pub fn bench(sim: &mut Sim, steps: u64, ab_prefetch: bool) -> BenchResult {
         thread_summary: (sim.timers.pass_threads() >= 2).then(|| sim.timers.thread_summary(wall)),
         peak_rss_mb: peak_rss_mb(),
         prefetch: sim.lists.prefetch_on(n),
+        end_in_contact_steps: sim.forces.fused_passes - fused0,
         ab_prefetch,
         table: sim.timers.table(wall),
     }
@@ -228,7 +233,7 @@ pub fn report(r: &BenchResult) -> String {
     format!(
         "granlift bench: scene {}, {} particles, {} steps from t = {:.3} s on {} thread(s)\n\
          {:.4e} particle-steps/s ({:.3} s wall)\n\
-         neighbours/particle {:.2} (half list), contacts/particle {:.2}, {} rebuilds ({:.1} steps each), mean u_x {:.3} m/s, peak RSS {:.0} MB, partner prefetch {}\n{}{}",
+         neighbours/particle {:.2} (half list), contacts/particle {:.2}, {} rebuilds ({:.1} steps each), mean u_x {:.3} m/s, peak RSS {:.0} MB, partner prefetch {}, end of step in the contact pass on {} of {} steps\n{}{}",
         r.scene,
         r.particles,
         r.steps,
@@ -243,6 +248,8 @@ pub fn report(r: &BenchResult) -> String {
         r.mean_ux_m_s,
         r.peak_rss_mb.unwrap_or(f64::NAN),
         if r.prefetch { "on" } else { "off" },
+        r.end_in_contact_steps,
+        r.steps,
         ab,
         r.table
     )

@@ -108,6 +108,8 @@ pub struct ForceWork {
     pub fused_split: Vec<Padded<(f64, f64)>>,
     /// Blocks whose contacts are done, in a pass with the end of step.
     blocks_done: AtomicUsize,
+    /// Passes that did the end of step too, so far.
+    pub fused_passes: u64,
     /// Force exerted by the particles on the glued spheres, last evaluation [N].
     pub glued_reaction: DVec3,
     /// Force exerted by the particles on each wall, last evaluation [N].
@@ -843,6 +845,7 @@ pub fn compute<L: Law>(
             SharedMut::new(block_diags),
             SharedMut::new(&mut work.fused_split[..]),
         );
+        work.fused_passes += 1;
         let done = &work.blocks_done;
         done.store(0, Ordering::Relaxed);
         team::run(&|b, _| {
