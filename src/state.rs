@@ -43,6 +43,64 @@ pub struct Kin {
     pub w: DVec3,
 }
 
+/// The x, v, ω records read through a raw pointer: the contact pass reads them so while,
+/// where the contact pass also ends the step ([`crate::systems::fused_end`]), a block's
+/// thread updates its *far* particles in place, records no other block reads. No reference
+/// then ever covers a record another thread writes.
+#[derive(Debug, Clone, Copy)]
+pub struct KinView<'a> {
+    ptr: *const Kin,
+    len: usize,
+    _life: std::marker::PhantomData<&'a [Kin]>,
+}
+
+// SAFETY: a read-only view; who may read which record while another thread writes is the
+// contract of `from_raw`.
+unsafe impl Send for KinView<'_> {}
+unsafe impl Sync for KinView<'_> {}
+
+impl<'a> KinView<'a> {
+    /// # Safety
+    /// `ptr` must point to `len` records that outlive `'a`, and no record may be written
+    /// while it is read through the view (records read through it may be written by others
+    /// only at times it is not read, with the passes' synchronisation in between).
+    pub unsafe fn from_raw(ptr: *const Kin, len: usize) -> KinView<'a> {
+        KinView {
+            ptr,
+            len,
+            _life: std::marker::PhantomData,
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    pub fn as_ptr(&self) -> *const Kin {
+        self.ptr
+    }
+
+    /// Record `i`, bounds-checked.
+    #[inline(always)]
+    pub fn at(&self, i: usize) -> &'a Kin {
+        assert!(i < self.len, "record {i} of {}", self.len);
+        // SAFETY: in bounds; see `from_raw` for concurrent writes.
+        unsafe { &*self.ptr.add(i) }
+    }
+
+    /// # Safety
+    /// `i < len`.
+    #[inline(always)]
+    pub unsafe fn get_unchecked(&self, i: usize) -> &'a Kin {
+        // SAFETY: the caller's bound; see `from_raw` for concurrent writes.
+        unsafe { &*self.ptr.add(i) }
+    }
+}
+
 /// What has a centre: a bare position or a particle's [`Kin`].
 pub trait Centre {
     fn centre(&self) -> DVec3;

@@ -427,22 +427,30 @@ fn a_checkpoint_without_advect_profile_starts_cleanly() {
 /// `bench` on two threads reports the thread timing of the parallel passes (LAMMPS-style
 /// min/avg/max): per section, each thread's busy time, whose per-pass maxima (the critical
 /// path) bound every thread's sum from above and the passes' wall time from below; on one
-/// thread there are no parallel passes and no table.
+/// thread there are no parallel passes and no table. Also where the contact pass does the
+/// end of step (one block per thread: `systems::fused_end`), whose one pass the timing
+/// splits into contact and integrate.
 #[test]
 fn bench_reports_thread_timing_on_two_threads() {
     let a = tmp("threadtimes");
     run_to_end(&a, &["--duration", "0.01"]);
-    let bench = |threads: &str, json: bool| {
-        let mut v = vec![
-            "bench",
-            "scenes/tests/resume.ron",
-            "--from",
-            a.to_str().unwrap(),
-            "--steps",
-            "100",
-            "--threads",
-            threads,
-        ];
+    // the same scene without its intruder in two blocks instead of three, from its start
+    let two_blocks = a.join("two_blocks.ron");
+    let text = std::fs::read_to_string("scenes/tests/resume.ron").unwrap();
+    let intruder = "    intruder: Intruder(diameter: 0.01, density: 2500.0, y0: 0.04),\n";
+    assert!(text.contains("Neighbour(block: 512)") && text.contains(intruder));
+    std::fs::write(
+        &two_blocks,
+        text.replacen("Neighbour(block: 512)", "Neighbour(block: 750)", 1)
+            .replacen(intruder, "", 1),
+    )
+    .unwrap();
+    let two_blocks = two_blocks.to_str().unwrap().to_string();
+    let bench_scene = |scene: &str, threads: &str, json: bool| {
+        let mut v = vec!["bench", scene, "--steps", "100", "--threads", threads];
+        if scene != two_blocks {
+            v.extend(["--from", a.to_str().unwrap()]);
+        }
         if json {
             v.push("--json");
         }
@@ -450,15 +458,28 @@ fn bench_reports_thread_timing_on_two_threads() {
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         o
     };
-    let r: serde_json::Value = serde_json::from_slice(&bench("2", true).stdout).unwrap();
+    let bench = |threads: &str, json: bool| bench_scene("scenes/tests/resume.ron", threads, json);
+    let json = |o: std::process::Output| -> serde_json::Value {
+        serde_json::from_slice(&o.stdout).unwrap()
+    };
+    let fused = json(bench_scene(&two_blocks, "2", true));
+    let r = json(bench("2", true));
+    // three blocks on two threads: separate passes; two: the contact pass ends the steps
+    // (all timed steps but the diagnostic ones)
+    assert_eq!(r["end_in_contact_steps"], 0);
+    let fused_steps = fused["end_in_contact_steps"].as_u64().unwrap();
+    assert!((90..=100).contains(&fused_steps), "{fused_steps}");
+    assert_eq!(
+        json(bench_scene(&two_blocks, "1", true))["end_in_contact_steps"],
+        0
+    );
     // resume.ron: 1500 particles in blocks of 512, so the contact and end-of-step passes run
     // on the team every step
-    for section in ["contact", "integrate"] {
+    let times = |r: &serde_json::Value, section: &str| {
         let t = &r["thread_times"][section];
-        assert!(t["passes"].as_u64().unwrap() >= 100, "{section}: {t}");
         let busy: Vec<f64> = t["busy_s"]
             .as_array()
-            .unwrap()
+            .unwrap_or_else(|| panic!("{section}: {t}"))
             .iter()
             .map(|b| b.as_f64().unwrap())
             .collect();
@@ -467,9 +488,32 @@ fn bench_reports_thread_timing_on_two_threads() {
             t["critical_s"].as_f64().unwrap(),
             t["in_passes_s"].as_f64().unwrap(),
         );
-        assert!(busy.iter().all(|&b| b > 0.0 && b <= crit), "{section}: {t}");
+        assert!(busy.iter().all(|&b| b > 0.0), "{section}: {t}");
         assert!(crit <= wall && wall <= r["wall_s"].as_f64().unwrap(), "{t}");
+        (t["passes"].as_u64().unwrap(), busy, crit, wall)
+    };
+    for section in ["contact", "integrate"] {
+        let (passes, busy, crit, _) = times(&r, section);
+        assert!(passes >= 100, "{section}");
+        assert!(
+            busy.iter().all(|&b| b <= crit),
+            "{section}: {busy:?} {crit}"
+        );
     }
+    // one pass per fused step, split: contact takes each thread's contact time (the slowest
+    // is its critical path), integrate the rest of the slowest part; a thread's end of step
+    // overlaps the other's contacts, so only the sums are bounded by the critical path
+    let (pc, bc, cc, wc) = times(&fused, "contact");
+    let (pe, be, ce, we) = times(&fused, "integrate");
+    assert!(pc >= fused_steps && pe >= fused_steps);
+    assert!(bc.iter().all(|&b| b <= cc), "{bc:?} {cc}");
+    for k in 0..2 {
+        assert!(
+            bc[k] + be[k] <= cc + ce,
+            "thread {k}: {bc:?} {be:?} {cc} {ce}"
+        );
+    }
+    assert!(wc + we <= fused["wall_s"].as_f64().unwrap());
     // the summary's shares are fractions of the wall time; the passes cover most of it
     let t = &r["thread_summary"];
     assert_eq!(t["threads"], 2, "{t}");

@@ -72,7 +72,10 @@ impl Timers {
     /// `split[b].0` seconds and its wait for the other threads' contacts `split[b].1`: each
     /// thread's busy time splits into contact and integrate (the wait is not busy: it shows
     /// as imbalance); the slowest contact part, and the wake-up and join, go to contact's
-    /// wall time, the rest of the slowest part to integrate's.
+    /// wall time, the rest of the slowest part to integrate's. A thread's end of step
+    /// overlaps the other threads' contacts, so its integrate busy time may exceed
+    /// integrate's critical path; each thread's sum over both stays within the pass's, and
+    /// the totals (imbalance, efficiency) are those of the one pass.
     pub fn add_fused(&mut self, wall: Duration, split: impl Iterator<Item = (f64, f64)> + Clone) {
         let p = &mut self.fused;
         p.clear();

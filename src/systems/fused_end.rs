@@ -14,11 +14,12 @@
 //! ([`crate::systems::broadphase::pair_list`]'s `PARTICLE_WORK`), the step then costs about
 //! the mean of the threads' sums.
 //!
-//! The far particles' new x, v, ω go to a second record array (`Lists::kin_next`, swapped
-//! with the state's after the pass), since other blocks' contact scans still read the current
-//! records; forces and torques are the block's own. Every particle gets the same operations
-//! in the same order as in [`integrate::finish`] (shares in block order, then the update),
-//! the pieces and their partial rebuild tests are those of the unfused pass, merged in piece
+//! The far particles are updated in place while other blocks' contact scans run: those
+//! scans read the records through a raw view ([`crate::state::KinView`]) and never a far
+//! record of another block; forces and torques are the block's own. Every particle gets the
+//! same operations in the same order as in [`integrate::finish`] (shares in block order, then
+//! the update), the pieces and their partial rebuild tests are those of the unfused pass,
+//! merged in piece
 //! order: the results are bit-identical to the unfused step and to any thread count.
 //!
 //! Used only where it applies: a fused step (nothing observes the state), no tether between
@@ -43,7 +44,6 @@ struct Taken {
     pieces: Vec<(u32, u32)>,
     first: Vec<u32>,
     near: Vec<bool>,
-    kin_next: Vec<Kin>,
     parts: Vec<Accum>,
 }
 
@@ -53,14 +53,13 @@ pub struct FusedEnd<'a> {
     pieces: &'a [(u32, u32)],
     first: &'a [u32],
     near: &'a [bool],
-    kin_next: SharedMut<Kin>,
     parts: SharedMut<Accum>,
 }
 
 /// What the contact pass lends the end of step of a block: the arrays it reads, the
 /// forces and torques, the blocks' share buffers and partner spans.
 pub struct BlockArrays<'a> {
-    pub kin: &'a [Kin],
+    pub kin: SharedMut<Kin>,
     pub species: &'a [u8],
     pub x_ref: &'a [DVec3],
     pub f: SharedMut<DVec3>,
@@ -91,15 +90,9 @@ impl FusedEnd<'_> {
                     let bufs = a.shares.slice(0, nb);
                     integrate::add_shares_from(|o| &bufs[o].0, a.spans, p0, f, t);
                 }
-                self.parts.slice(k, k + 1)[0] = self.up.piece(
-                    p0,
-                    Some(a.kin),
-                    self.kin_next.slice(p0, p1),
-                    f,
-                    t,
-                    a.species,
-                    a.x_ref,
-                );
+                self.parts.slice(k, k + 1)[0] =
+                    self.up
+                        .piece(p0, a.kin.slice(p0, p1), f, t, a.species, a.x_ref);
             }
         }
     }
@@ -141,13 +134,9 @@ pub fn contact_and_finish(
         pieces: std::mem::take(&mut lists.finish_pieces),
         first: std::mem::take(&mut lists.finish_first),
         near: std::mem::take(&mut lists.finish_near),
-        kin_next: std::mem::take(&mut lists.kin_next),
         parts: std::mem::take(&mut lists.finish_parts),
     };
     assert!(w.pieces.last().map_or(0, |p| p.1 as usize) == n && w.near.len() == w.pieces.len());
-    // every record is written by the pass: only a grown tail is filled here
-    w.kin_next.truncate(n);
-    w.kin_next.resize(n, Kin::default());
     w.parts.clear();
     w.parts.resize(w.pieces.len(), Accum::default());
     let view = lists.take_rebuild_inputs();
@@ -163,13 +152,11 @@ pub fn contact_and_finish(
             pieces: &w.pieces,
             first: &w.first,
             near: &w.near,
-            kin_next: SharedMut::new(&mut w.kin_next),
             parts: SharedMut::new(&mut w.parts),
         };
         crate::systems::contact::evaluate_with_end(model.law, st, lists, model, forces, &end);
     }
     lists.put_rebuild_inputs(view);
-    std::mem::swap(&mut st.kin, &mut w.kin_next);
     let mut total = Accum::default();
     for p in &w.parts {
         total.merge(p);
@@ -179,6 +166,5 @@ pub fn contact_and_finish(
     lists.finish_pieces = w.pieces;
     lists.finish_first = w.first;
     lists.finish_near = w.near;
-    lists.kin_next = w.kin_next;
     lists.finish_parts = w.parts;
 }

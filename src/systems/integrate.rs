@@ -218,16 +218,13 @@ impl<'a> Update<'a> {
         }
     }
 
-    /// The update of the particles `[a0, a0 + f.len())`: records read from `src` (whole
-    /// array) and written to `dst` (the piece's records), or in place in `dst` when `src` is
-    /// `None`; returns the piece's part of the rebuild test.
+    /// The update of the particles `[a0, a0 + kin.len())`, in place; returns the piece's
+    /// part of the rebuild test.
     #[inline(always)]
-    #[allow(clippy::too_many_arguments)]
     pub(crate) fn piece(
         &self,
         a0: usize,
-        src: Option<&[Kin]>,
-        dst: &mut [Kin],
+        kin: &mut [Kin],
         f: &mut [DVec3],
         t: &mut [DVec3],
         species: &[u8],
@@ -237,26 +234,15 @@ impl<'a> Update<'a> {
         if self.mode == Finish::Gather {
             return acc;
         }
-        let n = dst.len();
+        let n = kin.len();
         let (f, t) = (&mut f[..n], &mut t[..n]);
         let (sp_of, x_ref) = (&species[a0..a0 + n], &x_ref[a0..a0 + n]);
-        let src = src.map(|s| &s[a0..a0 + n]);
         let (im, ii, h, dt) = (self.im, self.ii, self.h, self.dt);
         for k in 0..n {
-            let mut q = match src {
-                Some(s) => {
-                    if self.ahead {
-                        prefetch::record(s, k + RECORDS_AHEAD);
-                    }
-                    s[k]
-                }
-                None => {
-                    if self.ahead {
-                        prefetch::record(dst, k + RECORDS_AHEAD);
-                    }
-                    dst[k]
-                }
-            };
+            if self.ahead {
+                prefetch::record(kin.as_ptr(), k + RECORDS_AHEAD);
+            }
+            let mut q = kin[k];
             let sp = sp_of[k] as usize;
             let (fk, tk) = (f[k], t[k]);
             q.v += fk * (im[sp] * h);
@@ -270,7 +256,7 @@ impl<'a> Update<'a> {
                 self.test
                     .accumulate(self.kind, a0 + k, q.x - x_ref[k], self.t_next, &mut acc);
             }
-            dst[k] = q;
+            kin[k] = q;
         }
         acc
     }
@@ -352,7 +338,6 @@ pub fn finish(
                 unsafe {
                     pp.slice(k, k + 1)[0] = up.piece(
                         a,
-                        None,
                         kp.slice(a, b),
                         fp.slice(a, b),
                         tp.slice(a, b),
@@ -368,7 +353,6 @@ pub fn finish(
             let (a, b) = (pieces[k].0 as usize, pieces[k].1 as usize);
             *p = up.piece(
                 a,
-                None,
                 &mut kin[a..b],
                 &mut f[a..b],
                 &mut t[a..b],

@@ -502,6 +502,11 @@ impl<T> SharedMut<T> {
         SharedMut(s.as_mut_ptr())
     }
 
+    /// The first element's address.
+    pub fn as_ptr(self) -> *mut T {
+        self.0
+    }
+
     /// # Safety
     /// `[a, b)` must be in bounds of the slice this was made from, that slice must outlive
     /// the result, and no other live slice may overlap `[a, b)`.

@@ -255,9 +255,6 @@ pub struct Lists {
     pub finish_first: Vec<u32>,
     /// Per piece: whether it is *near* (see `integrate::plan`).
     pub finish_near: Vec<bool>,
-    /// The x, v, ω records the fused end-of-step pass writes while the contact pass still
-    /// reads the current ones (swapped with the state's after it; workspace).
-    pub kin_next: Vec<crate::state::Kin>,
     /// Workspace of `integrate::plan`.
     span_tmp: Vec<(u32, u32)>,
 }

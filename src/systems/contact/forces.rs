@@ -24,7 +24,7 @@ use super::prefetch;
 use super::traits::{Law, Tangential};
 use crate::scene::resolve::Model;
 use crate::scene::resolve::WallSpec;
-use crate::state::{Kin, State};
+use crate::state::{KinView, State};
 use crate::systems::broadphase::Lists;
 use crate::systems::broadphase::large::{ExtraPair, WallPair, wall_distance};
 use crate::systems::broadphase::pair_list::{CrossShare, J_MASK};
@@ -142,7 +142,7 @@ impl ForceWork {
 /// Read-only inputs of the pair loops.
 struct Ctx<'a> {
     /// x, v, ω of each particle.
-    kin: &'a [Kin],
+    kin: KinView<'a>,
     /// Radius by species [m]: the pair loops read a particle's radius from its species
     /// (one byte per particle, 1 MB at a million particles) rather than from the 8 B per
     /// particle radius array, whose partner reads miss the cache once the scene outgrows it.
@@ -439,7 +439,7 @@ fn small_block_impl<L: Law>(c: &Ctx, ss: &SsRefs, i0: usize, i1: usize, o: &mut 
             if c.prefetch {
                 let q = (p + prefetch::DISTANCE).min(pb - 1);
                 let jq = (*ss.nbr.get_unchecked(q) & J_MASK) as usize;
-                prefetch::partner(c.kin, o.f, o.t, jq, jq.wrapping_sub(o.i0));
+                prefetch::partner(c.kin.as_ptr(), o.f, o.t, jq, jq.wrapping_sub(o.i0));
                 prefetch::entries(ss.owner, ss.nbr, q + prefetch::LIST_AHEAD);
                 if history {
                     prefetch::history(o.hist, q - o.p0);
@@ -535,7 +535,7 @@ fn glued_pairs<L: Law>(c: &Ctx, o: &mut BlockOut) {
         debug_assert!(e.glued && a >= o.i0 && a - o.i0 < o.f.len());
         let (ra, rg) = (c.sp_radius[c.species[a] as usize], c.glued_radius[g]);
         let rs = ra + rg;
-        let ka = &c.kin[a];
+        let ka = c.kin.at(a);
         let r = ka.x - c.glued_x[g] - c.shifts[e.code as usize];
         let h = if history {
             &mut o.glued_hist[k]
@@ -617,7 +617,7 @@ fn block_walls<L: Law>(c: &Ctx, o: &mut BlockOut) {
         };
         let wall = &c.walls[wp.wall as usize];
         let pp = &c.wall_params[sp];
-        let ka = &c.kin[a];
+        let ka = c.kin.at(a);
         let Some((out, delta, r)) = wall_pair::<L>(pp, wall, ka.x.y, ra, ka.v, ka.w * ra, h, c.dt)
         else {
             continue;
@@ -747,8 +747,15 @@ pub fn compute<L: Law>(
             .zip(species.iter())
             .all(|(&r, &s)| r == model.sp_radius[s as usize])
     );
+    // the records by raw pointer: with the end of step, a block's thread updates its far
+    // particles in place while the other blocks read theirs (`fused_end`)
+    let n_kin = kin.len();
+    let kin_w = SharedMut::new(kin);
+    // SAFETY: `kin` is not used while the view is (only after the blocks, by the serial
+    // pass); the fused end of step writes only records no other block reads.
+    let kin_r = unsafe { KinView::from_raw(kin_w.as_ptr(), n_kin) };
     let c = Ctx {
-        kin,
+        kin: kin_r,
         sp_radius: &model.sp_radius,
         species,
         glued_x: &glued.x,
@@ -832,7 +839,7 @@ pub fn compute<L: Law>(
         // blocks' contacts done, near end of step
         assert!(team::concurrent() == nblocks && !diag);
         let arrays = BlockArrays {
-            kin,
+            kin: kin_w,
             species,
             x_ref,
             f: fp,

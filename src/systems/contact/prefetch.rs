@@ -105,7 +105,7 @@ fn line<T>(a: &[T], k: usize) {
 /// Ask for the lines of particle j's x, v, ω (one 72 B record: two lines) and (offset `jf`
 /// in the block's slices) F, τ.
 #[inline(always)]
-pub fn partner(kin: &[Kin], f: &[DVec3], t: &[DVec3], j: usize, jf: usize) {
+pub fn partner(kin: *const Kin, f: &[DVec3], t: &[DVec3], j: usize, jf: usize) {
     record(kin, j);
     line(f, jf);
     line(t, jf);
@@ -114,8 +114,8 @@ pub fn partner(kin: &[Kin], f: &[DVec3], t: &[DVec3], j: usize, jf: usize) {
 /// Ask for both lines of particle `k`'s x, v, ω record: those of its first and last byte
 /// (72 B always span two lines). `k` may lie past the end.
 #[inline(always)]
-pub fn record(kin: &[Kin], k: usize) {
-    let p = kin.as_ptr().wrapping_add(k) as *const u8;
+pub fn record(kin: *const Kin, k: usize) {
+    let p = kin.wrapping_add(k) as *const u8;
     line_at(p);
     line_at(p.wrapping_add(std::mem::size_of::<Kin>() - 1));
 }
