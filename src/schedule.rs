@@ -116,6 +116,7 @@ pub fn run_system(sim: &mut Sim, s: System, diag: bool, fuse: bool) {
             &sim.model,
             &mut sim.forces,
             diag,
+            None,
         ),
         System::Tether => {
             (sim.spring_force, sim.tether_y) = tether::apply(&mut sim.state, &sim.tethers)

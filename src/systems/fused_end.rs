@@ -154,7 +154,7 @@ pub fn contact_and_finish(
             near: &w.near,
             parts: SharedMut::new(&mut w.parts),
         };
-        crate::systems::contact::evaluate_with_end(model.law, st, lists, model, forces, &end);
+        crate::systems::contact::evaluate(model.law, st, lists, model, forces, false, Some(&end));
     }
     lists.put_rebuild_inputs(view);
     let mut total = Accum::default();

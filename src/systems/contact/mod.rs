@@ -23,32 +23,9 @@ use forces::ForceWork;
 use traits::LawOf;
 
 /// Evaluate all contacts with the law of `spec` (dispatch once per step to the
-/// monomorphised loop of that law).
+/// monomorphised loop of that law); with `end`, each block's end of step too, on its thread
+/// ([`crate::systems::fused_end`]; not with `diag`).
 pub fn evaluate(
-    spec: LawSpec,
-    st: &mut State,
-    lists: &mut Lists,
-    model: &Model,
-    work: &mut ForceWork,
-    diag: bool,
-) {
-    dispatch(spec, st, lists, model, work, diag, None)
-}
-
-/// [`evaluate`] with the end of step of each block done on its thread
-/// ([`crate::systems::fused_end`]; no diagnostics).
-pub fn evaluate_with_end(
-    spec: LawSpec,
-    st: &mut State,
-    lists: &mut Lists,
-    model: &Model,
-    work: &mut ForceWork,
-    end: &crate::systems::fused_end::FusedEnd,
-) {
-    dispatch(spec, st, lists, model, work, false, Some(end))
-}
-
-fn dispatch(
     spec: LawSpec,
     st: &mut State,
     lists: &mut Lists,
