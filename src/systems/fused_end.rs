@@ -82,12 +82,14 @@ impl FusedEnd<'_> {
             }
             let (p0, p1) = (self.pieces[k].0 as usize, self.pieces[k].1 as usize);
             // SAFETY: pieces are disjoint slot ranges of block b (the caller's), piece k's
-            // partial test has one writer, and the share buffers are read-only by now.
+            // partial test has one writer, and the share buffers (one per block, `spans`
+            // as many) are read-only by now.
             unsafe {
                 let (f, t) = (a.f.slice(p0, p1), a.t.slice(p0, p1));
                 if near {
-                    let nb = a.spans.len();
-                    let bufs = a.shares.slice(0, nb);
+                    // shared, not `slice`: every thread reads all buffers now
+                    let bufs: &[Padded<Vec<CrossShare>>] =
+                        std::slice::from_raw_parts(a.shares.as_ptr(), a.spans.len());
                     integrate::add_shares_from(|o| &bufs[o].0, a.spans, p0, f, t);
                 }
                 self.parts.slice(k, k + 1)[0] =
