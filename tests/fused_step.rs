@@ -94,9 +94,9 @@ fn fused_steps_are_bit_identical_for_1_2_and_3_threads() {
         assert_eq!(a.lists.ss.n_blocks(), 2);
         for threads in [2, 3] {
             let b = run(threads);
-            // the contact pass did the end of step on 2 threads only
-            let fused = b.forces.fused_split.len() == 2;
-            assert_eq!(fused, threads == 2, "{rebuild}, {threads} threads");
+            // the contact pass did the end of every fused step on 2 threads, none on 3
+            let want = if threads == 2 { 4000 } else { 0 };
+            assert_eq!(b.forces.fused_passes, want, "{rebuild}, {threads} threads");
             assert_eq!(b.lists.rebuilds, a.lists.rebuilds, "{rebuild}");
             assert_same(&a, &b);
         }

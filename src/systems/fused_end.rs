@@ -9,18 +9,18 @@
 //! wait once for nothing. Here each thread, right after its block's contacts, does the end of
 //! step of its block's *far* particles (those no other block reads or sends shares to, see
 //! [`integrate::plan`]) while the other threads are still on their contacts, then waits for
-//! all blocks, then does its *near* particles (their shares added first). With the block
-//! boundary placed at equal contact + end-of-step work
-//! ([`crate::systems::broadphase::pair_list`]'s `PARTICLE_WORK`), the step then costs about
-//! the mean of the threads' sums.
+//! all blocks, then does its *near* particles (their shares added first). The step then
+//! costs about the larger of the threads' sums of contacts and end of step. (A weight for
+//! the end-of-step work in the block balance was measured and tilted the sums the other
+//! way: docs/performance-log.md, *2026-12-22, later*.)
 //!
 //! The far particles are updated in place while other blocks' contact scans run: those
 //! scans read the records through a raw view ([`crate::state::KinView`]) and never a far
 //! record of another block; forces and torques are the block's own. Every particle gets the
 //! same operations in the same order as in [`integrate::finish`] (shares in block order, then
 //! the update), the pieces and their partial rebuild tests are those of the unfused pass,
-//! merged in piece
-//! order: the results are bit-identical to the unfused step and to any thread count.
+//! merged in piece order: the results are bit-identical to the unfused step and to any
+//! thread count.
 //!
 //! Used only where it applies: a fused step (nothing observes the state), no tether between
 //! contact and kick, no diagnostics, no large particles or serial-pass pairs (those are

@@ -154,9 +154,9 @@ pub fn concurrent() -> usize {
     }
 }
 
-/// Wait inside a pass until `count` reaches `n` (Acquire: what the other parts wrote before
-/// their Release increments is visible after), spinning, then yielding the core like the
-/// team's join. Only in a pass whose parts run concurrently ([`concurrent`]).
+/// Wait until `count` reaches `n` (Acquire: what the other parts wrote before their Release
+/// increments is visible after), spinning for [`SPIN_HOT`], then yielding the core: the
+/// team's join, and inside a pass whose parts run concurrently ([`concurrent`]).
 pub fn wait_for(count: &AtomicUsize, n: usize) {
     let t0 = Instant::now();
     while count.load(Ordering::Acquire) < n {
@@ -376,14 +376,7 @@ impl Team {
         struct Join<'a>(&'a Shared);
         impl Drop for Join<'_> {
             fn drop(&mut self) {
-                let t0 = Instant::now();
-                while self.0.done.load(Ordering::Acquire) < self.0.n - 1 {
-                    if t0.elapsed() < SPIN_HOT {
-                        std::hint::spin_loop();
-                    } else {
-                        std::thread::yield_now();
-                    }
-                }
+                wait_for(&self.0.done, self.0.n - 1);
                 IN_PASS.with(|p| p.set(false));
             }
         }

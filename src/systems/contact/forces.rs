@@ -33,6 +33,8 @@ use crate::systems::team::{self, Padded, SharedMut};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
+use glam::DVec3;
+
 /// Counts its block as done when dropped (also on unwinding).
 struct Arrive<'a>(&'a AtomicUsize);
 impl Drop for Arrive<'_> {
@@ -40,7 +42,6 @@ impl Drop for Arrive<'_> {
         self.0.fetch_add(1, Ordering::Release);
     }
 }
-use glam::DVec3;
 
 /// What a recorded contact's partner is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
