@@ -57,6 +57,27 @@ fn speed_error_report_has_every_setting_and_restitution_error_grows_with_dt() {
         r[5].parse()
             .unwrap_or_else(|_| panic!("{}: {}", label, r[5]))
     };
+    // every setting was timed (the interleaved rounds after the physics): a positive rate,
+    // and the speed column is that rate × dt / 1e-5 s
+    for r in &rows {
+        let psps: f64 = r[2]
+            .parse()
+            .unwrap_or_else(|_| panic!("{}: {}", r[1], r[2]));
+        let speed: f64 = r[3].parse().unwrap();
+        let dt: f64 = r[1]["dt ".len()..]
+            .split(' ')
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap();
+        assert!(psps > 1e3 && psps.is_finite(), "{}: {psps}", r[1]);
+        assert!(
+            (speed / (psps * dt / 1e-5) - 1.0).abs() < 2e-3,
+            "{}: {speed} vs {psps}",
+            r[1]
+        );
+    }
+    assert!(md.contains("median of 3 timed runs"), "{md}");
     let fine = e("dt 1e-5 s, velocity Verlet, skin 2 mm");
     let coarse = e("dt 5e-5 s, velocity Verlet, skin 2 mm");
     assert!(fine < 2e-3, "restitution error at dt = 1e-5 s: {fine}");

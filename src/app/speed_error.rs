@@ -9,8 +9,14 @@
 //!   seconds (default 2 s) sampled every 5 ms;
 //! - lift: F_lift/(m_I g_y) of d_I = 2 d_p and 8 d_p intruders inserted into the same state,
 //!   averaged over `average` seconds after 0.2 s (0.1 × `average` if shorter; with its block-averaging standard error);
-//! - wall time and particle-steps/s of the profile run, and its speed in simulated time:
-//!   particle-steps/s × dt / 1e-5 s, what decides the cost of a run of given duration.
+//! - wall time of the profile run (its sampling included);
+//! - particle-steps/s: the median of [`TIMING_ROUNDS`] timed runs per setting of up to
+//!   [`TIMING_STEPS`] steps without sampling, from the developed state after
+//!   [`TIMING_WARMUP`] untimed steps, made after all the settings' physics and interleaved
+//!   round by round (every setting once per round), so that a slow spell of the machine
+//!   falls on every setting alike instead of on the one that happened to run in it (single
+//!   runs on the project's VMs scatter by ±15–30 % within minutes); and the speed in simulated
+//!   time, particle-steps/s × dt / 1e-5 s, what decides the cost of a run of given duration.
 //!
 //! Two runs of the finest dt that differ only in the skin follow different trajectories
 //! (summation order) and show the statistical noise floor of these short averages.
@@ -24,6 +30,14 @@ use crate::scene::schema::*;
 use crate::sim::Sim;
 use std::path::Path;
 use std::time::Instant;
+
+/// Timed runs per setting; the reported particle-steps/s is their median.
+pub const TIMING_ROUNDS: usize = 3;
+/// Steps of one timed run (fewer when the report's `average` holds fewer steps of
+/// 1e-5 s, as in the tests): 3000 steps of the 2000-particle chute take ~0.5 s.
+pub const TIMING_STEPS: u64 = 3000;
+/// Untimed steps before each timed run (the lists built, the caches warm).
+pub const TIMING_WARMUP: u64 = 300;
 
 /// One setting.
 #[derive(Debug, Clone, Copy)]
@@ -137,7 +151,7 @@ fn profile_run(
     ck: &Checkpoint,
     s: Setting,
     average: f64,
-) -> Result<(f64, f64, f64, f64, f64), String> {
+) -> Result<(f64, f64, f64, f64), String> {
     let scene = scene_with(base, s);
     let mut sim = Sim::warm_start(scene, ck).map_err(|e| e.0)?;
     let steps = (average / s.dt).round() as u64;
@@ -172,13 +186,7 @@ fn profile_run(
     let rows = slab.rows(sim.model.lx * sim.model.lz);
     let (_, phi) = surface_and_bulk(&rows, 0.0, 0.005).unwrap_or((0.0, f64::NAN));
     let ux = ux_sum / ux_n.max(1) as f64;
-    Ok((
-        phi,
-        ux,
-        p_sum / p_n.max(1) as f64,
-        wall,
-        sim.state.n() as f64 * steps as f64 / wall,
-    ))
+    Ok((phi, ux, p_sum / p_n.max(1) as f64, wall))
 }
 
 fn lift_run(
@@ -213,6 +221,31 @@ fn lift_run(
     let weight = 2500.0 * std::f64::consts::PI * d * d * d / 6.0 * sim.model.gravity.y.abs();
     let (m, se, _, _) = block_average(&fs).ok_or("too few samples")?;
     Ok((1.0 - m / weight, se / weight))
+}
+
+/// Particle-steps/s of `steps` steps of setting `s` from `ck`, after [`TIMING_WARMUP`]
+/// untimed ones, without sampling.
+fn timed_rate(base: &Scene, ck: &Checkpoint, s: Setting, steps: u64) -> Result<f64, String> {
+    let mut sim = Sim::warm_start(scene_with(base, s), ck).map_err(|e| e.0)?;
+    for _ in 0..TIMING_WARMUP {
+        sim.step(false);
+    }
+    let t0 = Instant::now();
+    for _ in 0..steps {
+        sim.step(false);
+    }
+    Ok(sim.state.n() as f64 * steps as f64 / t0.elapsed().as_secs_f64())
+}
+
+/// Median of a non-empty slice.
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    let m = v.len() / 2;
+    if v.len() % 2 == 1 {
+        v[m]
+    } else {
+        0.5 * (v[m - 1] + v[m])
+    }
 }
 
 /// Run the report; writes `<out>/speed-vs-error.md` and `<out>/speed-vs-error.svg`.
@@ -255,7 +288,7 @@ pub fn report(base_path: &Path, out: &Path, average: f64, quiet: bool) -> Result
         skin: 0.003,
     });
     let mut rows = vec![];
-    for s in settings {
+    for &s in &settings {
         let label = format!(
             "dt {:.0e} s, {}, skin {} mm",
             s.dt,
@@ -277,9 +310,8 @@ pub fn report(base_path: &Path, out: &Path, average: f64, quiet: bool) -> Result
             let (em, ex) = restitution_errors(s)?;
             r.e_mean_err = em;
             r.e_max_err = ex;
-            let (phi, ux, p, wall, psps) = profile_run(&base, &ck, s, average)?;
-            (r.phi, r.ux, r.p_mid, r.wall_s, r.psps) = (phi, ux, p, wall, psps);
-            r.speed = psps * s.dt / 1e-5;
+            let (phi, ux, p, wall) = profile_run(&base, &ck, s, average)?;
+            (r.phi, r.ux, r.p_mid, r.wall_s) = (phi, ux, p, wall);
             r.lift2 = lift_run(&base, &ck, s, 2.0, average)?;
             r.lift8 = lift_run(&base, &ck, s, 8.0, average)?;
             Ok(())
@@ -289,17 +321,47 @@ pub fn report(base_path: &Path, out: &Path, average: f64, quiet: bool) -> Result
         }
         rows.push(r);
     }
+    let timing_steps = ((average / 1e-5).round() as u64).clamp(1, TIMING_STEPS);
+    if !quiet {
+        eprintln!(
+            "speed-error: timing, {TIMING_ROUNDS} rounds of {timing_steps} steps per setting"
+        );
+    }
+    let mut rates = vec![Vec::with_capacity(TIMING_ROUNDS); rows.len()];
+    for _ in 0..TIMING_ROUNDS {
+        for ((s, r), v) in settings.iter().zip(&mut rows).zip(&mut rates) {
+            if r.failed.is_some() {
+                continue;
+            }
+            match timed_rate(&base, &ck, *s, timing_steps) {
+                Ok(x) => v.push(x),
+                Err(e) => r.failed = Some(e),
+            }
+        }
+    }
+    for ((s, r), v) in settings.iter().zip(&mut rows).zip(&mut rates) {
+        if r.failed.is_none() {
+            r.psps = median(v);
+            r.speed = r.psps * s.dt / 1e-5;
+        }
+    }
     let about = format!(
         "`{}` ({} particles, developed {} s)",
         base_path.display(),
         dev.state.n(),
         base.time.duration
     );
-    write(out, &rows, average, &about)?;
+    write(out, &rows, average, timing_steps, &about)?;
     Ok(rows)
 }
 
-fn write(out: &Path, rows: &[Row], average: f64, about: &str) -> Result<(), String> {
+fn write(
+    out: &Path,
+    rows: &[Row],
+    average: f64,
+    timing_steps: u64,
+    about: &str,
+) -> Result<(), String> {
     std::fs::create_dir_all(out).map_err(|e| e.to_string())?;
     let f = &rows[0];
     let rel = |a: f64, b: f64| if b != 0.0 { (a - b) / b } else { f64::NAN };
@@ -309,8 +371,10 @@ fn write(out: &Path, rows: &[Row], average: f64, about: &str) -> Result<(), Stri
          {about}; profiles are averaged over {average} s, lift forces over {average} s after min(0.2 s, 0.1 × that). \
          Errors are relative to the first row (dt = 1e-5 s, velocity Verlet, skin 2 mm). The two skin rows only change the summation order, \
          so their differences from the first row are the statistical noise of these averages: smaller differences elsewhere are not \
-         resolved. *speed* is particle-steps/s × dt / 1e-5 s (simulated particle-time per wall time in units of the finest step): what \
-         a run of given duration costs.\n\n",
+         resolved. *particle-steps/s* is the median of {TIMING_ROUNDS} timed runs of {timing_steps} steps per setting (no sampling, \
+         after {TIMING_WARMUP} untimed steps from the same state), the settings interleaved round by round so that a slow spell of \
+         the machine falls on all of them alike; *wall* is the profile run's, its sampling included. *speed* is particle-steps/s × \
+         dt / 1e-5 s (simulated particle-time per wall time in units of the finest step): what a run of given duration costs.\n\n",
         env!("CARGO_PKG_VERSION")
     );
     md += "| setting | particle-steps/s | speed | wall (s) | mean \\|Δe\\| | max \\|Δe\\| | φ | Δφ/φ | u_x (m/s) | Δu_x/u_x | P mid (Pa) | ΔP/P | lift d=2 | lift d=8 |\n";
@@ -399,4 +463,16 @@ fn write(out: &Path, rows: &[Row], average: f64, about: &str) -> Result<(), Stri
         ],
     };
     draw(&out.join("speed-vs-error.svg"), &fig)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::median;
+
+    #[test]
+    fn median_of_odd_and_even_counts() {
+        assert_eq!(median(&mut [3.0, 1.0, 2.0]), 2.0);
+        assert_eq!(median(&mut [4.0, 1.0, 3.0, 2.0]), 2.5);
+        assert_eq!(median(&mut [7.0]), 7.0);
+    }
 }
