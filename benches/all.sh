@@ -15,7 +15,8 @@
 # beside them. TRIPLES (default 6) rounds of one one-thread run alone, two at once and one
 # two-thread run measure the machine's own two-core bound at that hour (two processes that
 # share nothing but the machine): on a VM whose two vCPUs change speed independently, the
-# speed-up of any code is capped by it. The log goes to $LOG (default
+# speed-up of any code is capped by it; the two-thread run's core-to-core round trip (before /
+# after) says whether the host had the vCPUs on near or far cores. The log goes to $LOG (default
 # benches/all.log, not committed). SPEED_ERROR=0 skips the speed-vs-error report (about 8 min;
 # it rewrites docs/speed-vs-error.md and .svg). Needs `apt-get install lammps`. About 14 min
 # on 2 cores (2026-12-15; 8 with SPEED_ERROR=0), plus 8 min when the default state must be
@@ -33,9 +34,10 @@ STATE=$(developed_state "$STATE") || exit $?
 TRIPLES=${TRIPLES:-6}
 tmp_a=$(mktemp); tmp_b=$(mktemp)
 trap 'rm -f "$tmp_a" "$tmp_b"' EXIT
-# One timed chute25 run from the developed state on $1 threads: its particle-steps/s.
+# One timed chute25 run from the developed state on $1 threads: its particle-steps/s (its
+# JSON also into file $2 when given).
 bench_rate() {
-    "$BIN" bench scenes/chute25.ron --from "$STATE" --warmup 0.003 --steps 3000 --threads "$1" --json 2> >(grep -v "^note:" >&2) | rate
+    "$BIN" bench scenes/chute25.ron --from "$STATE" --warmup 0.003 --steps 3000 --threads "$1" --json 2> >(grep -v "^note:" >&2) | tee "${2:-/dev/null}" | rate
 }
 {
     echo "== $(date -u '+%Y-%m-%d %H:%M UTC'), granlift $(git rev-parse --short HEAD 2>/dev/null || echo '?'), $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs), $(nproc) cores, state $STATE"
@@ -64,10 +66,11 @@ bench_rate() {
         bench_rate 1 >"$tmp_b"
         wait
         a=$(cat "$tmp_a"); b=$(cat "$tmp_b")
-        two=$(bench_rate 2)
+        two=$(bench_rate 2 "$tmp_a")
+        rtt=$(python3 -c "import json,sys; r=json.load(open(sys.argv[1])).get('core_round_trip_ns'); print('%.0f / %.0f ns' % tuple(r) if r else '-')" "$tmp_a")
         read -r jr tj < <(python3 -c "print('%.3f %.3f' % (($a + $b) / $one, $two / ($a + $b)))")
-        printf "triple %d: alone %.4e; at once %.4e + %.4e = %.3f x alone; 2 threads %.4e = %.3f x alone, %.3f x the two at once\n" \
-            "$i" "$one" "$a" "$b" "$jr" "$two" "$(python3 -c "print('%.3f' % ($two / $one))")" "$tj"
+        printf "triple %d: alone %.4e; at once %.4e + %.4e = %.3f x alone; 2 threads %.4e = %.3f x alone, %.3f x the two at once (core round trip %s)\n" \
+            "$i" "$one" "$a" "$b" "$jr" "$two" "$(python3 -c "print('%.3f' % ($two / $one))")" "$tj" "$rtt"
         jobs_over="$jobs_over $jr"; team_over_jobs="$team_over_jobs $tj"
     done
     python3 -c "import statistics,sys; j=[float(x) for x in sys.argv[1].split()]; t=[float(x) for x in sys.argv[2].split()]; print('two one-thread runs at once: median %.3f x one alone (%.3f-%.3f); the two-thread run: median %.3f x those two (%.3f-%.3f)' % (statistics.median(j), min(j), max(j), statistics.median(t), min(t), max(t)))" "$jobs_over" "$team_over_jobs"

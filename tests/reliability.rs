@@ -467,6 +467,20 @@ fn bench_reports_thread_timing_on_two_threads() {
     // three blocks on two threads: separate passes; two: the contact pass ends the steps
     // (all timed steps but the diagnostic ones)
     assert_eq!(r["end_in_contact_steps"], 0);
+    // the core-to-core round trip: before and after the timed steps on two threads (absent
+    // only when a batch of its rounds overran on a loaded machine: other tests share the
+    // cores), never on one thread
+    match r["core_round_trip_ns"].as_array() {
+        Some(rtt) => assert!(
+            rtt.len() == 2 && rtt.iter().all(|x| x.as_f64().is_some_and(|x| x > 10.0)),
+            "{rtt:?}"
+        ),
+        None => assert!(r["core_round_trip_ns"].is_null(), "{r}"),
+    }
+    assert!(
+        json(bench_scene(&two_blocks, "1", true))["core_round_trip_ns"].is_null(),
+        "one thread: no round trip"
+    );
     let fused_steps = fused["end_in_contact_steps"].as_u64().unwrap();
     assert!((90..=100).contains(&fused_steps), "{fused_steps}");
     assert_eq!(

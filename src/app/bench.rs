@@ -55,6 +55,10 @@ pub struct BenchResult {
     /// Serial share, load imbalance, pass overhead and parallel efficiency of the timed
     /// steps (fractions of the wall time), when two or more threads ran (absent otherwise).
     pub thread_summary: Option<crate::output::timing::ThreadSummary>,
+    /// Round trip of a cache line between two threads [ns], before and after the timed
+    /// steps, on two or more threads (`app::core_round_trip`; absent on one thread or where
+    /// it could not be measured). On a VM it tells near vCPUs from far ones.
+    pub core_round_trip_ns: Option<(f64, f64)>,
     /// The in-process comparison of `--ab-prefetch` (absent otherwise).
     pub ab_prefetch: Option<AbPrefetch>,
     #[serde(skip)]
@@ -122,6 +126,13 @@ pub fn prepare(scene: &Scene, from: Option<&Path>, warmup_s: f64) -> Result<Sim,
 /// doc).
 pub fn bench(sim: &mut Sim, steps: u64, ab_prefetch: bool) -> BenchResult {
     let every = sim.scene.watchdog.every.max(1);
+    let threads = rayon::current_num_threads();
+    let round_trip = || {
+        (threads >= 2)
+            .then(crate::app::core_round_trip::round_trip_ns)
+            .flatten()
+    };
+    let rtt_before = round_trip();
     sim.timers.reset();
     let r0 = sim.lists.rebuilds;
     let fused0 = sim.forces.fused_passes;
@@ -157,6 +168,7 @@ pub fn bench(sim: &mut Sim, steps: u64, ab_prefetch: bool) -> BenchResult {
         }
     }
     let wall = t0.elapsed().as_secs_f64();
+    let core_round_trip_ns = rtt_before.zip(round_trip());
     sim.lists.prefetch = prefetch_before;
     let ab_prefetch = ab_prefetch.then(|| {
         let ms = |i: usize| 1e3 * ab_s[i] / ab_n[i].max(1) as f64;
@@ -174,7 +186,7 @@ pub fn bench(sim: &mut Sim, steps: u64, ab_prefetch: bool) -> BenchResult {
         scene: sim.scene.name.clone(),
         particles: n,
         steps,
-        threads: rayon::current_num_threads(),
+        threads,
         wall_s: wall,
         particle_steps_per_s: n as f64 * steps as f64 / wall,
         rebuilds,
@@ -202,6 +214,7 @@ pub fn bench(sim: &mut Sim, steps: u64, ab_prefetch: bool) -> BenchResult {
         peak_rss_mb: peak_rss_mb(),
         prefetch: sim.lists.prefetch_on(n),
         end_in_contact_steps: sim.forces.fused_passes - fused0,
+        core_round_trip_ns,
         ab_prefetch,
         table: sim.timers.table(wall),
     }
@@ -230,10 +243,16 @@ pub fn report(r: &BenchResult) -> String {
         ),
         None => String::new(),
     };
+    let rtt = match r.core_round_trip_ns {
+        Some((a, b)) => format!(
+            "core-to-core round trip {a:.0} ns before, {b:.0} ns after the timed steps (one cache line between two threads; on a VM it shows how near the host placed the vCPUs)\n"
+        ),
+        None => String::new(),
+    };
     format!(
         "granlift bench: scene {}, {} particles, {} steps from t = {:.3} s on {} thread(s)\n\
          {:.4e} particle-steps/s ({:.3} s wall)\n\
-         neighbours/particle {:.2} (half list), contacts/particle {:.2}, {} rebuilds ({:.1} steps each), mean u_x {:.3} m/s, peak RSS {:.0} MB, partner prefetch {}, end of step in the contact pass on {} of {} steps\n{}{}",
+         neighbours/particle {:.2} (half list), contacts/particle {:.2}, {} rebuilds ({:.1} steps each), mean u_x {:.3} m/s, peak RSS {:.0} MB, partner prefetch {}, end of step in the contact pass on {} of {} steps\n{}{}{}",
         r.scene,
         r.particles,
         r.steps,
@@ -250,6 +269,7 @@ pub fn report(r: &BenchResult) -> String {
         if r.prefetch { "on" } else { "off" },
         r.end_in_contact_steps,
         r.steps,
+        rtt,
         ab,
         r.table
     )

@@ -5,6 +5,7 @@ pub mod bench;
 pub mod check;
 pub mod cli;
 pub mod commands;
+pub mod core_round_trip;
 pub mod export;
 pub mod plot;
 pub mod probes;
