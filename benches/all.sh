@@ -17,10 +17,10 @@
 # share nothing but the machine): on a VM whose two vCPUs change speed independently, the
 # speed-up of any code is capped by it; the two-thread run's core-to-core round trip (before /
 # after) says whether the host had the vCPUs on near or far cores. The log goes to $LOG (default
-# benches/all.log, not committed). SPEED_ERROR=0 skips the speed-vs-error report (about 8 min;
-# it rewrites docs/speed-vs-error.md and .svg). Needs `apt-get install lammps`. About 14 min
-# on 2 cores (2026-12-15; 8 with SPEED_ERROR=0), plus 8 min when the default state must be
-# developed.
+# benches/all.log, not committed). SPEED_ERROR=0 skips the speed-vs-error report (about 10
+# min; it rewrites docs/speed-vs-error.md and .svg). Needs `apt-get install lammps`. About 26
+# min on 2 cores with PAIRS = 10 (2026-12-22, AMD VM; 12 with SPEED_ERROR=0), plus 8 min when
+# the default state must be developed. PAIRS and TRIPLES must be at least 1.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 STATE=${1:-runs/chute25}
@@ -32,6 +32,7 @@ BIN=target/release/granlift
 need_lammps
 STATE=$(developed_state "$STATE") || exit $?
 TRIPLES=${TRIPLES:-6}
+[ "$PAIRS" -ge 1 ] && [ "$TRIPLES" -ge 1 ] || { echo "all.sh: PAIRS and TRIPLES must be at least 1" >&2; exit 2; }
 tmp_a=$(mktemp); tmp_b=$(mktemp)
 trap 'rm -f "$tmp_a" "$tmp_b"' EXIT
 # One timed chute25 run from the developed state on $1 threads: its particle-steps/s (its
@@ -63,9 +64,11 @@ bench_rate() {
     for i in $(seq "$TRIPLES"); do
         one=$(bench_rate 1)
         bench_rate 1 >"$tmp_a" &
+        pid=$!
         bench_rate 1 >"$tmp_b"
-        wait
+        wait "$pid"
         a=$(cat "$tmp_a"); b=$(cat "$tmp_b")
+        [ -n "$a" ] && [ -n "$b" ] || { echo "all.sh: a one-thread run of triple $i gave no rate" >&2; exit 1; }
         two=$(bench_rate 2 "$tmp_a")
         rtt=$(python3 -c "import json,sys; r=json.load(open(sys.argv[1])).get('core_round_trip_ns'); print('%.0f / %.0f ns' % tuple(r) if r else '-')" "$tmp_a")
         read -r jr tj < <(python3 -c "print('%.3f %.3f' % (($a + $b) / $one, $two / ($a + $b)))")

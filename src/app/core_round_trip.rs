@@ -11,7 +11,7 @@
 //! 2026-12-22, stop 24). Measured before and after the timed steps, it tells a two-thread
 //! figure taken with near cores from one taken with far ones.
 
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 
 /// A counter alone on its cache line.
@@ -25,7 +25,8 @@ const BATCHES: usize = 5;
 
 /// Median round trip in ns ([`BATCHES`] batches of [`ROUNDS`] rounds), or `None` where fewer
 /// than two CPUs are available to this process (the two threads would then take turns on one
-/// core, which measures the scheduler) or a batch takes over 1 s (a loaded machine).
+/// core, which measures the scheduler) or a batch takes over 1 s (a loaded machine; the
+/// partner thread then stops at once).
 pub fn round_trip_ns() -> Option<f64> {
     // let the team's workers, which spin for `team::SPIN` after a pass, go to sleep first
     std::thread::sleep(3 * crate::systems::team::SPIN);
@@ -40,14 +41,21 @@ fn measure(rounds: u64, batches: usize, limit: Duration) -> Option<f64> {
     }
     let ping = Line(AtomicU64::new(0));
     let pong = Line(AtomicU64::new(0));
+    // set by the measuring side when it is done or gives up, so that the partner never spins
+    // on after it (a drop guard: also on an early return)
+    let stop = AtomicBool::new(false);
+    struct Stop<'a>(&'a AtomicBool);
+    impl Drop for Stop<'_> {
+        fn drop(&mut self) {
+            self.0.store(true, Ordering::Release);
+        }
+    }
     let total = rounds * batches as u64;
     std::thread::scope(|s| {
         s.spawn(|| {
-            let start = Instant::now();
             for i in 1..=total {
                 while ping.0.load(Ordering::Acquire) != i {
-                    // the measuring side has given up (its own limit per batch)
-                    if start.elapsed() > limit * batches as u32 {
+                    if stop.load(Ordering::Acquire) {
                         return;
                     }
                     std::hint::spin_loop();
@@ -55,6 +63,7 @@ fn measure(rounds: u64, batches: usize, limit: Duration) -> Option<f64> {
                 pong.0.store(i, Ordering::Release);
             }
         });
+        let _stop = Stop(&stop);
         let mut means = Vec::with_capacity(batches);
         for b in 0..batches as u64 {
             let t0 = Instant::now();

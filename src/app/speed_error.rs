@@ -33,10 +33,12 @@ use std::time::Instant;
 
 /// Timed runs per setting; the reported particle-steps/s is their median.
 pub const TIMING_ROUNDS: usize = 3;
-/// Steps of one timed run (fewer when the report's `average` holds fewer steps of
-/// 1e-5 s, as in the tests): 3000 steps of the 2000-particle chute take ~0.5 s.
+/// Steps of one timed run: 3000 steps of the 2000-particle chute take ~0.4 s. A timed run
+/// (with its warm-up) never goes beyond the steps the setting's profile run made from the
+/// same state and checked for stability (`average` / dt: fewer in the tests' short reports).
 pub const TIMING_STEPS: u64 = 3000;
-/// Untimed steps before each timed run (the lists built, the caches warm).
+/// Untimed steps before each timed run (the lists built, the caches warm); at most a tenth of
+/// the profile run's steps.
 pub const TIMING_WARMUP: u64 = 300;
 
 /// One setting.
@@ -223,11 +225,19 @@ fn lift_run(
     Ok((1.0 - m / weight, se / weight))
 }
 
-/// Particle-steps/s of `steps` steps of setting `s` from `ck`, after [`TIMING_WARMUP`]
-/// untimed ones, without sampling.
-fn timed_rate(base: &Scene, ck: &Checkpoint, s: Setting, steps: u64) -> Result<f64, String> {
+/// Untimed and timed steps of a timed run of setting `s` (see [`TIMING_STEPS`]).
+fn timing_steps(s: Setting, average: f64) -> (u64, u64) {
+    let checked = ((average / s.dt).round() as u64).max(2);
+    let warm = TIMING_WARMUP.min(checked / 10);
+    (warm, TIMING_STEPS.min(checked - warm))
+}
+
+/// Particle-steps/s of the timed steps of setting `s` from `ck` ([`timing_steps`]), without
+/// sampling.
+fn timed_rate(base: &Scene, ck: &Checkpoint, s: Setting, average: f64) -> Result<f64, String> {
+    let (warm, steps) = timing_steps(s, average);
     let mut sim = Sim::warm_start(scene_with(base, s), ck).map_err(|e| e.0)?;
-    for _ in 0..TIMING_WARMUP {
+    for _ in 0..warm {
         sim.step(false);
     }
     let t0 = Instant::now();
@@ -321,21 +331,26 @@ pub fn report(base_path: &Path, out: &Path, average: f64, quiet: bool) -> Result
         }
         rows.push(r);
     }
-    let timing_steps = ((average / 1e-5).round() as u64).clamp(1, TIMING_STEPS);
     if !quiet {
         eprintln!(
-            "speed-error: timing, {TIMING_ROUNDS} rounds of {timing_steps} steps per setting"
+            "speed-error: timing, {TIMING_ROUNDS} rounds of up to {TIMING_STEPS} steps per setting"
         );
     }
     let mut rates = vec![Vec::with_capacity(TIMING_ROUNDS); rows.len()];
-    for _ in 0..TIMING_ROUNDS {
-        for ((s, r), v) in settings.iter().zip(&mut rows).zip(&mut rates) {
-            if r.failed.is_some() {
+    for round in 0..TIMING_ROUNDS {
+        // every other round backwards, so that no setting always comes first in a round
+        let order: Vec<usize> = if round % 2 == 0 {
+            (0..rows.len()).collect()
+        } else {
+            (0..rows.len()).rev().collect()
+        };
+        for i in order {
+            if rows[i].failed.is_some() {
                 continue;
             }
-            match timed_rate(&base, &ck, *s, timing_steps) {
-                Ok(x) => v.push(x),
-                Err(e) => r.failed = Some(e),
+            match timed_rate(&base, &ck, settings[i], average) {
+                Ok(x) => rates[i].push(x),
+                Err(e) => rows[i].failed = Some(e),
             }
         }
     }
@@ -351,17 +366,11 @@ pub fn report(base_path: &Path, out: &Path, average: f64, quiet: bool) -> Result
         dev.state.n(),
         base.time.duration
     );
-    write(out, &rows, average, timing_steps, &about)?;
+    write(out, &rows, average, &about)?;
     Ok(rows)
 }
 
-fn write(
-    out: &Path,
-    rows: &[Row],
-    average: f64,
-    timing_steps: u64,
-    about: &str,
-) -> Result<(), String> {
+fn write(out: &Path, rows: &[Row], average: f64, about: &str) -> Result<(), String> {
     std::fs::create_dir_all(out).map_err(|e| e.to_string())?;
     let f = &rows[0];
     let rel = |a: f64, b: f64| if b != 0.0 { (a - b) / b } else { f64::NAN };
@@ -371,9 +380,9 @@ fn write(
          {about}; profiles are averaged over {average} s, lift forces over {average} s after min(0.2 s, 0.1 × that). \
          Errors are relative to the first row (dt = 1e-5 s, velocity Verlet, skin 2 mm). The two skin rows only change the summation order, \
          so their differences from the first row are the statistical noise of these averages: smaller differences elsewhere are not \
-         resolved. *particle-steps/s* is the median of {TIMING_ROUNDS} timed runs of {timing_steps} steps per setting (no sampling, \
-         after {TIMING_WARMUP} untimed steps from the same state), the settings interleaved round by round so that a slow spell of \
-         the machine falls on all of them alike; *wall* is the profile run's, its sampling included. *speed* is particle-steps/s × \
+         resolved. *particle-steps/s* is the median of {TIMING_ROUNDS} timed runs of up to {TIMING_STEPS} steps per setting (no sampling, \
+         after up to {TIMING_WARMUP} untimed steps from the same state), the settings interleaved round by round, every other round \
+         backwards, so that a slow spell of the machine falls on all of them alike; *wall* is the profile run's, its sampling included. *speed* is particle-steps/s × \
          dt / 1e-5 s (simulated particle-time per wall time in units of the finest step): what a run of given duration costs.\n\n",
         env!("CARGO_PKG_VERSION")
     );
@@ -468,6 +477,20 @@ fn write(
 #[cfg(test)]
 mod tests {
     use super::median;
+
+    #[test]
+    fn timed_runs_stay_within_the_checked_profile_run() {
+        let s = |dt| super::Setting {
+            dt,
+            sync: false,
+            skin: 0.002,
+        };
+        // the report's 2 s: the full counts
+        assert_eq!(super::timing_steps(s(5e-5), 2.0), (300, 3000));
+        // a test's 0.01 s at dt = 5e-5 s: 200 steps checked, 20 + 180 timed
+        assert_eq!(super::timing_steps(s(5e-5), 0.01), (20, 180));
+        assert_eq!(super::timing_steps(s(1e-5), 0.01), (100, 900));
+    }
 
     #[test]
     fn median_of_odd_and_even_counts() {
