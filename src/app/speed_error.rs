@@ -11,9 +11,9 @@
 //!   averaged over `average` seconds after 0.2 s (0.1 × `average` if shorter; with its block-averaging standard error);
 //! - wall time of the profile run (its sampling included);
 //! - particle-steps/s: the median of [`TIMING_ROUNDS`] timed runs per setting of up to
-//!   [`TIMING_STEPS`] steps without sampling, from the developed state after
+//!   [`TIMING_STEPS`] steps without sampling, from the developed state after up to
 //!   [`TIMING_WARMUP`] untimed steps, made after all the settings' physics and interleaved
-//!   round by round (every setting once per round), so that a slow spell of the machine
+//!   round by round (every setting once per round, every other round backwards), so that a slow spell of the machine
 //!   falls on every setting alike instead of on the one that happened to run in it (single
 //!   runs on the project's VMs scatter by ±15–30 % within minutes); and the speed in simulated
 //!   time, particle-steps/s × dt / 1e-5 s, what decides the cost of a run of given duration.
