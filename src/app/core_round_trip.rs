@@ -11,6 +11,7 @@
 //! 2026-12-22, stop 24). Measured before and after the timed steps, it tells a two-thread
 //! figure taken with near cores from one taken with far ones.
 
+use crate::app::median::median;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 
@@ -78,8 +79,7 @@ fn measure(rounds: u64, batches: usize, limit: Duration) -> Option<f64> {
             }
             means.push(t0.elapsed().as_secs_f64() * 1e9 / rounds as f64);
         }
-        means.sort_by(f64::total_cmp);
-        Some(means[batches / 2])
+        Some(median(&mut means))
     })
 }
 

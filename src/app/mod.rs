@@ -7,6 +7,7 @@ pub mod cli;
 pub mod commands;
 pub mod core_round_trip;
 pub mod export;
+pub mod median;
 pub mod plot;
 pub mod probes;
 pub mod run;

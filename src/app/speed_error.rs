@@ -21,6 +21,7 @@
 //! Two runs of the finest dt that differ only in the skin follow different trajectories
 //! (summation order) and show the statistical noise floor of these short averages.
 
+use crate::app::median::median;
 use crate::lift::stats::block_average;
 use crate::output::checkpoint::{Checkpoint, CheckpointMeta};
 use crate::probe::cg_profiles::plane_grid;
@@ -247,17 +248,6 @@ fn timed_rate(base: &Scene, ck: &Checkpoint, s: Setting, average: f64) -> Result
     Ok(sim.state.n() as f64 * steps as f64 / t0.elapsed().as_secs_f64())
 }
 
-/// Median of a non-empty slice.
-fn median(v: &mut [f64]) -> f64 {
-    v.sort_by(f64::total_cmp);
-    let m = v.len() / 2;
-    if v.len() % 2 == 1 {
-        v[m]
-    } else {
-        0.5 * (v[m - 1] + v[m])
-    }
-}
-
 /// Run the report; writes `<out>/speed-vs-error.md` and `<out>/speed-vs-error.svg`.
 pub fn report(base_path: &Path, out: &Path, average: f64, quiet: bool) -> Result<Vec<Row>, String> {
     if !(average > 0.0 && average.is_finite()) {
@@ -476,8 +466,6 @@ fn write(out: &Path, rows: &[Row], average: f64, about: &str) -> Result<(), Stri
 
 #[cfg(test)]
 mod tests {
-    use super::median;
-
     #[test]
     fn timed_runs_stay_within_the_checked_profile_run() {
         let s = |dt| super::Setting {
@@ -490,12 +478,5 @@ mod tests {
         // a test's 0.01 s at dt = 5e-5 s: 200 steps checked, 20 + 180 timed
         assert_eq!(super::timing_steps(s(5e-5), 0.01), (20, 180));
         assert_eq!(super::timing_steps(s(1e-5), 0.01), (100, 900));
-    }
-
-    #[test]
-    fn median_of_odd_and_even_counts() {
-        assert_eq!(median(&mut [3.0, 1.0, 2.0]), 2.0);
-        assert_eq!(median(&mut [4.0, 1.0, 3.0, 2.0]), 2.5);
-        assert_eq!(median(&mut [7.0]), 7.0);
     }
 }
