@@ -34,7 +34,7 @@ developed_state() {
     fi
     if ! has_state "$fallback"; then
         echo "no developed state at $state: developing one in $fallback (8 s of flow)" >&2
-        "$BIN" run scenes/chute25.ron --out "$fallback" --duration 8.0 --quiet >&2 || return 1
+        "$BIN" run scenes/chute25.ron --out "$fallback" --duration 8.0 --quiet --force >&2 || return 1
     fi
     echo "$fallback"
 }

@@ -34,8 +34,13 @@ pub enum Command {
         #[arg(long)]
         quiet: bool,
         /// Continue from the checkpoint in the output folder.
-        #[arg(long)]
+        #[arg(long, conflicts_with = "force")]
         resume: bool,
+        /// Replace a run already in the output folder: delete granlift's outputs there
+        /// (results, checkpoint, frames, figures; other files are kept), then run afresh.
+        /// Without it a folder that holds a run is refused.
+        #[arg(long)]
+        force: bool,
         /// Stop with a checkpoint after this many steps (testing the resume path).
         #[arg(long, hide = true)]
         stop_after_steps: Option<u64>,
@@ -156,6 +161,14 @@ mod tests {
             Command::Bench { steps, threads, .. } => assert_eq!((steps, threads), (2000, 1)),
             _ => panic!("not bench"),
         }
+    }
+
+    #[test]
+    fn force_conflicts_with_resume() {
+        let e = Cli::try_parse_from(["granlift", "run", "s.ron", "--force", "--resume"]);
+        assert!(e.is_err());
+        let c = Cli::try_parse_from(["granlift", "run", "s.ron", "--force"]).unwrap();
+        assert!(matches!(c.command, Command::Run { force: true, .. }));
     }
 
     #[test]

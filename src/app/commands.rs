@@ -146,6 +146,7 @@ pub fn execute(command: Command) -> Result<(), Failure> {
             threads,
             quiet,
             resume,
+            force,
             stop_after_steps,
             from,
         } => {
@@ -163,6 +164,7 @@ pub fn execute(command: Command) -> Result<(), Failure> {
                 resume,
                 stop_after_steps,
                 from,
+                force,
             };
             match thread_pool(opts.threads)?.install(|| run::run(s, &scene, &opts)) {
                 Ok(summary) => {
@@ -186,6 +188,10 @@ pub fn execute(command: Command) -> Result<(), Failure> {
                          resume with: granlift run {scene} --resume --out {dir}"
                     )),
                 }),
+                // an occupied folder or an unreadable checkpoint is bad input, not a failed run
+                Err(e @ (run::RunError::Occupied(_) | run::RunError::Checkpoint(_))) => {
+                    Err(Failure::input(e))
+                }
                 Err(e) => Err(Failure::error(e)),
             }
         }
@@ -238,17 +244,23 @@ fn plot_folder(dir: &Path) -> Result<Vec<String>, String> {
         return plot::plot_run(dir);
     }
     let mut rs = vec![];
-    if let Ok(rd) = std::fs::read_dir(dir) {
-        for e in rd.flatten() {
-            let p = e.path();
-            if p.file_name()
-                .is_some_and(|n| n.to_string_lossy().starts_with("lift_"))
-                && let Ok(t) = std::fs::read_to_string(&p)
-                && let Ok(r) = serde_json::from_str(&t)
-            {
-                rs.push(r);
-            }
-        }
+    let rd = std::fs::read_dir(dir).map_err(|e| format!("cannot list {}: {e}", dir.display()))?;
+    let mut files: Vec<PathBuf> = rd
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| {
+            p.file_name().is_some_and(|n| {
+                let n = n.to_string_lossy();
+                n.starts_with("lift_") && n.ends_with(".json")
+            })
+        })
+        .collect();
+    files.sort();
+    for p in files {
+        // a case's result that cannot be read is an error, not a point missing from a figure
+        rs.push(crate::output::reader::read_json::<experiment::LiftResult>(
+            &p,
+        )?);
     }
     plot::plot_sweep(dir, &rs)
 }

@@ -1,8 +1,9 @@
 //! `granlift plot DIR`: SVG figures of a run folder (Fig. 5 profiles, Fig. 11 pressure
 //! histogram) or of a sweep folder (Figs. 6, 7, 8, 9, 12, 13), with plotters.
 
-use crate::lift::experiment::{LiftResult, read_csv};
+use crate::lift::experiment::LiftResult;
 use crate::lift::models::{eq32, exponent, jing, neutral_density_ratio};
+use crate::output::reader::{Table, f64_field, read_json_if_present};
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -478,14 +479,25 @@ pub fn plot_sweep(out: &Path, rs: &[LiftResult]) -> Result<Vec<String>, String> 
 /// The figures of a run folder: Fig. 5 (profiles) and Fig. 11 (pressure histogram).
 pub fn plot_run(dir: &Path) -> Result<Vec<String>, String> {
     let mut files = vec![];
-    let summary: serde_json::Value = std::fs::read_to_string(dir.join("summary.json"))
-        .ok()
-        .and_then(|t| serde_json::from_str(&t).ok())
-        .unwrap_or_default();
-    let scene: Option<crate::scene::Scene> = std::fs::read_to_string(dir.join("scene.ron"))
-        .ok()
-        .and_then(|t| crate::scene::load::ron_options().from_str(&t).ok());
-    if let (Ok((h, rows)), Some(scene)) = (read_csv(&dir.join("profiles.csv")), scene.as_ref()) {
+    // every file is optional (a run writes what its scene asks for), but one that is there
+    // must be well formed: a malformed value is an error with file, line and column
+    let sp = dir.join("summary.json");
+    let summary: serde_json::Value = read_json_if_present(&sp)?.unwrap_or_default();
+    let num = |key: &str| f64_field(&summary, key, &sp, false);
+    let scene_path = dir.join("scene.ron");
+    let scene: Option<crate::scene::Scene> = match std::fs::read_to_string(&scene_path) {
+        Err(_) => None,
+        Ok(t) => Some(
+            crate::scene::load::ron_options()
+                .from_str(&t)
+                .map_err(|e| format!("{}:{}: {}", scene_path.display(), e.span, e.code))?,
+        ),
+    };
+    if let (Some(tab), Some(scene)) = (
+        Table::read_if_present(&dir.join("profiles.csv"))?,
+        scene.as_ref(),
+    ) {
+        let (h, rows) = (&tab.columns, &tab.rows);
         let model = crate::scene::resolve(scene);
         let (d_p, rho) = (model.d_ref, model.rho_ref);
         let gy = model.gravity.y.abs();
@@ -499,8 +511,8 @@ pub fn plot_run(dir: &Path) -> Result<Vec<String>, String> {
             })
             .unwrap_or_default()
         };
-        let h_c = summary["h_c_m"].as_f64();
-        let phi = summary["phi_bulk"].as_f64().unwrap_or(0.55);
+        let h_c = num("h_c_m")?;
+        let phi = num("phi_bulk")?.unwrap_or(0.55);
         let ymax = h_c.unwrap_or(0.2) / d_p;
         let hydro: Vec<(f64, f64)> = h_c
             .map(|hc| vec![(0.0, rho * phi * gy * hc), (hc / d_p, 0.0)])
@@ -565,7 +577,7 @@ pub fn plot_run(dir: &Path) -> Result<Vec<String>, String> {
                 });
             }
             if file == "fig5d_velocity.svg"
-                && let (Some(i), Some(hc)) = (summary["I_theta"].as_f64(), h_c)
+                && let (Some(i), Some(hc)) = (num("I_theta")?, h_c)
             {
                 let b = crate::probe::cg_profiles::Bagnold {
                     floor: 0.0,
@@ -626,9 +638,10 @@ pub fn plot_run(dir: &Path) -> Result<Vec<String>, String> {
         }
     }
     // Fig. 11: histogram of the point-probe pressure
-    if let Ok((h, rows)) = read_csv(&dir.join("probe.csv")) {
-        let k = h.iter().position(|x| x == "p_pa").unwrap_or(5);
-        let kd = h.iter().position(|x| x == "d_i_m").unwrap_or(1);
+    if let Some(tab) = Table::read_if_present(&dir.join("probe.csv"))? {
+        let rows = &tab.rows;
+        let k = tab.index("p_pa")?;
+        let kd = tab.index("d_i_m")?;
         let mut ds: Vec<f64> = rows.iter().map(|r| r[kd]).collect();
         ds.sort_by(f64::total_cmp);
         ds.dedup();
@@ -667,7 +680,7 @@ pub fn plot_run(dir: &Path) -> Result<Vec<String>, String> {
                 color: JING,
                 dashed: true,
             });
-            if let Some(p0) = summary["P_hydrostatic_at_y0_pa"].as_f64() {
+            if let Some(p0) = num("P_hydrostatic_at_y0_pa")? {
                 series.push(Series::Line {
                     label: format!("hydrostatic {p0:.0} Pa"),
                     xy: vec![(p0, 0.0), (p0, top)],

@@ -3,6 +3,7 @@
 //! from its own start time, on steps whose force evaluation recorded the contacts.
 
 use crate::output::atomic::write_atomic;
+use crate::output::provenance::Provenance;
 use crate::probe::cg_profiles::{CgProfiles, CgSums, plane_grid};
 use crate::probe::frame::frame_of;
 use crate::probe::point::{PointProbe, histogram};
@@ -139,9 +140,10 @@ impl ProbeSet {
     pub fn write(&self, dir: &Path, scene: &Scene, hist_bin: f64) -> std::io::Result<()> {
         if let Some(p) = &self.point {
             let mut s = format!(
-                "# granlift {} point probe, scene {}\n",
+                "# granlift {} point probe, scene {}\n# {}\n",
                 env!("CARGO_PKG_VERSION"),
-                scene.name
+                scene.name,
+                Provenance::current().header_line()
             );
             s += "# P with CG radius w_P = (d_I + d_p)/2, T with w_T = r_I + d_p (paper Sec. 2.2);\n";
             s += if scene.intruder.is_some() {
@@ -169,8 +171,9 @@ impl ProbeSet {
             }
             write_atomic(&dir.join("probe.csv"), s.as_bytes())?;
             let mut h = format!(
-                "# granlift {} histogram of the point-probe pressure (Fig. 11), bin {hist_bin} Pa\n",
-                env!("CARGO_PKG_VERSION")
+                "# granlift {} histogram of the point-probe pressure (Fig. 11), bin {hist_bin} Pa\n# {}\n",
+                env!("CARGO_PKG_VERSION"),
+                Provenance::current().header_line()
             );
             h += "# columns: d_i_m, p_lo_pa (bin lower edge), count; a comment line per d_I gives mean and modal P\n";
             h += "d_i_m,p_lo_pa,count\n";
@@ -191,11 +194,12 @@ impl ProbeSet {
         }
         if let Some(acc) = &self.wstudy {
             let mut s = format!(
-                "# granlift {} w study (Fig. 3) at y = {} m, {} samples x {} centres\n",
+                "# granlift {} w study (Fig. 3) at y = {} m, {} samples x {} centres\n# {}\n",
                 env!("CARGO_PKG_VERSION"),
                 acc.y,
                 acc.samples,
-                acc.centres * acc.centres
+                acc.centres * acc.centres,
+                Provenance::current().header_line()
             );
             s += "# columns: w_m, syy_pa (CG, compression positive), temperature_j, phi\n";
             s += "w_m,syy_pa,temperature_j,phi\n";

@@ -5,6 +5,8 @@ use crate::output::atomic::write_atomic;
 use crate::output::checkpoint::{self, CheckpointMeta, scene_hash};
 use crate::output::csv::CsvStream;
 use crate::output::progress::Progress;
+use crate::output::provenance::Provenance;
+use crate::output::run_folder;
 use crate::output::summary::{Summary, TetherSummary};
 use crate::probe::cg_profiles::{Bagnold, CgProfiles};
 use crate::probe::slab::{SlabAccumulator, SlabRow, surface_and_bulk};
@@ -35,6 +37,10 @@ pub struct RunOptions {
     /// Start from the final state of another run (a run folder or checkpoint file) instead of
     /// the scene's packing; time continues from that state.
     pub from: Option<PathBuf>,
+    /// Replace a run already in `out`: remove granlift's outputs there first (see
+    /// [`crate::output::run_folder`]). Without it (and without `resume`) such a folder is
+    /// refused.
+    pub force: bool,
 }
 
 /// Why a run ended without finishing.
@@ -50,6 +56,10 @@ pub enum RunError {
     Watchdog(watchdog::Diagnosis, String),
     #[error("{0}")]
     Refused(String),
+    /// The output folder holds a run and neither `--force` nor `--resume` was given (bad
+    /// input, exit status 2).
+    #[error("{0}")]
+    Occupied(String),
     #[error(
         "interrupted at step {step} (t = {t:.4} s); a checkpoint is in {dir}.\nResume with: granlift run {scene} --resume --out {dir}"
     )]
@@ -160,6 +170,7 @@ fn thermo_columns() -> [&'static str; 6] {
 fn header_comments(scene: &Scene, sim: &Sim, what: &str, columns: &[(&str, &str)]) -> Vec<String> {
     let mut c = vec![
         format!("granlift {} {what}", env!("CARGO_PKG_VERSION")),
+        Provenance::current().header_line(),
         format!(
             "scene {} seed {} dt {:e} s theta {} deg",
             scene.name, scene.seed, sim.model.dt, scene.gravity.theta_deg
@@ -201,6 +212,7 @@ pub fn write_profiles(
         "# granlift {} profiles along y\n",
         env!("CARGO_PKG_VERSION")
     );
+    s += &format!("# {}\n", Provenance::current().header_line());
     s += &format!(
         "# scene {} seed {} theta {} deg\n",
         scene.name, scene.seed, scene.gravity.theta_deg
@@ -484,6 +496,7 @@ impl Runner<'_> {
         let extra = self.cg_summary(hb);
         Summary {
             granlift_version: env!("CARGO_PKG_VERSION").into(),
+            provenance: Provenance::current(),
             scene: self.scene.name.clone(),
             particles: n_bed,
             mobile_particles: n,
@@ -604,6 +617,9 @@ pub fn run(mut scene: Scene, scene_path: &Path, opts: &RunOptions) -> Result<Sum
     if let Some(d) = opts.duration {
         scene.time.duration = d;
     }
+    if !opts.resume {
+        clear_for_fresh_run(scene_path, opts)?;
+    }
     std::fs::create_dir_all(&opts.out).map_err(io("creating the output folder"))?;
     let interrupt = Arc::new(AtomicBool::new(false));
     let _ = signal_hook::flag::register(signal_hook::consts::SIGINT, Arc::clone(&interrupt));
@@ -638,6 +654,36 @@ pub fn run(mut scene: Scene, scene_path: &Path, opts: &RunOptions) -> Result<Sum
         pcfg: crate::app::probes::ProbeConfig::of(&filled_for_cfg, dt_for_cfg),
     };
     r.drive()
+}
+
+/// A fresh run's folder: refused when it holds a run, unless `--force`, which removes
+/// granlift's outputs there (and only those) first.
+fn clear_for_fresh_run(scene_path: &Path, opts: &RunOptions) -> Result<(), RunError> {
+    let markers = run_folder::run_markers(&opts.out);
+    if !opts.force {
+        if markers.is_empty() {
+            return Ok(());
+        }
+        return Err(RunError::Occupied(run_folder::refusal(
+            &opts.out, &markers, scene_path,
+        )));
+    }
+    if let Some(from) = &opts.from {
+        let ck = checkpoint::path_of(from);
+        let inside = |p: &Path| std::fs::canonicalize(p).ok();
+        if inside(&ck).is_some()
+            && inside(ck.parent().unwrap_or(Path::new("."))) == inside(&opts.out)
+        {
+            return Err(RunError::Occupied(format!(
+                "--from {} is the checkpoint of the output folder {}, which --force would delete; \
+                 copy it elsewhere first or write the new run into another --out folder",
+                from.display(),
+                opts.out.display()
+            )));
+        }
+    }
+    run_folder::clear(&opts.out).map_err(io("removing the old outputs (--force)"))?;
+    Ok(())
 }
 
 fn fresh(scene: &Scene, opts: &RunOptions) -> Result<(Sim, Observers, Streams), RunError> {
@@ -730,6 +776,15 @@ fn resume(scene: &Scene, opts: &RunOptions) -> Result<(Sim, Observers, Streams),
         )));
     }
     let ck = checkpoint::read_for(&path, scene)?;
+    if ck.format != checkpoint::VERSION && !opts.quiet {
+        eprintln!(
+            "note: {} is in checkpoint {}: read without an integrity check; the next \
+             checkpoint is written in format {}",
+            path.display(),
+            checkpoint::format_name(ck.format),
+            checkpoint::VERSION
+        );
+    }
     let hash = scene_hash(scene);
     if ck.meta.scene_hash != hash {
         let old = std::fs::read_to_string(opts.out.join("scene.ron")).unwrap_or_default();

@@ -104,6 +104,7 @@ fn checkpoint_of(sim: &mut Sim) -> Checkpoint {
         },
         state: sim.state.clone(),
         history,
+        format: crate::output::checkpoint::VERSION,
     }
 }
 
@@ -375,6 +376,10 @@ fn write(out: &Path, rows: &[Row], average: f64, about: &str) -> Result<(), Stri
          backwards, so that a slow spell of the machine falls on all of them alike; *wall* is the profile run's, its sampling included. *speed* is particle-steps/s × \
          dt / 1e-5 s (simulated particle-time per wall time in units of the finest step): what a run of given duration costs.\n\n",
         env!("CARGO_PKG_VERSION")
+    );
+    md += &format!(
+        "Made by: `{}`.\n\n",
+        crate::output::provenance::Provenance::with_threads(1).header_line_with_threads()
     );
     md += "| setting | particle-steps/s | speed | wall (s) | mean \\|Δe\\| | max \\|Δe\\| | φ | Δφ/φ | u_x (m/s) | Δu_x/u_x | P mid (Pa) | ΔP/P | lift d=2 | lift d=8 |\n";
     md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";

@@ -231,16 +231,22 @@ pub fn case_scene(sw: &Sweep, base: &Scene, c: &Case) -> Scene {
     s
 }
 
-/// Whether a run folder holds a finished run of `scene`.
-fn finished(dir: &Path, scene: &Scene) -> bool {
-    let Ok(t) = std::fs::read_to_string(dir.join("summary.json")) else {
-        return false;
+/// Whether a run folder holds a finished run of `scene` (its `summary.json` records all
+/// steps). No summary: not finished; a malformed one is an error (file, line, column), not
+/// a reason to run the case again.
+fn finished(dir: &Path, scene: &Scene) -> Result<bool, String> {
+    let path = dir.join("summary.json");
+    let Some(v) = crate::output::reader::read_json_if_present::<serde_json::Value>(&path)? else {
+        return Ok(false);
     };
-    let Ok(v) = serde_json::from_str::<serde_json::Value>(&t) else {
-        return false;
-    };
+    let done = v["steps"].as_u64().ok_or_else(|| {
+        format!(
+            "{}: no field `steps` with a whole number of steps",
+            path.display()
+        )
+    })?;
     let steps = (scene.time.duration / scene.time.dt).round() as u64;
-    v["steps"].as_u64() == Some(steps)
+    Ok(done == steps)
 }
 
 /// A run to do: its scene file, folder, and the folder it starts from.
@@ -260,7 +266,7 @@ fn prepare(
     std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
     let file = dir.join("input.ron");
     write_atomic(&file, to_ron(scene).as_bytes()).map_err(|e| e.to_string())?;
-    if finished(dir, scene) {
+    if finished(dir, scene)? {
         return Ok(None);
     }
     Ok(Some(Job {
@@ -290,8 +296,13 @@ fn run_jobs(list: Vec<Job>, opts: &SweepOptions) -> Vec<String> {
                 .arg(opts.threads.to_string());
             if j.out.join("checkpoint.bin").exists() && j.out.join("thermo.csv").exists() {
                 cmd.arg("--resume");
-            } else if let Some(f) = &j.from {
-                cmd.arg("--from").arg(f);
+            } else {
+                // a case restarted from scratch: whatever an earlier attempt left (a summary
+                // of other steps, a thermo.csv without checkpoint) is replaced
+                cmd.arg("--force");
+                if let Some(f) = &j.from {
+                    cmd.arg("--from").arg(f);
+                }
             }
             if !opts.quiet {
                 eprintln!("sweep: start {}", j.label);
@@ -364,11 +375,21 @@ fn csv_row(r: &LiftResult) -> String {
 }
 
 /// Write `sweep.csv` from the results (sorted by the case parameters).
-pub fn write_table(out: &Path, sw: &Sweep, results: &[LiftResult]) -> std::io::Result<()> {
+/// `threads`: the threads of each case's run (the header's provenance).
+pub fn write_table(
+    out: &Path,
+    sw: &Sweep,
+    results: &[LiftResult],
+    threads: usize,
+) -> std::io::Result<()> {
     let mut s = format!(
         "# granlift {} sweep {}: one row per case; forces normalised by m_I g_y\n",
         env!("CARGO_PKG_VERSION"),
         sw.name
+    );
+    s += &format!(
+        "# {} (per case)\n",
+        crate::output::provenance::Provenance::with_threads(threads).header_line_with_threads()
     );
     s += "# lift = F_lift/(m_I g_y) = 1 - <F_s,y>/(m_I g_y), lift_se its block-averaging standard error; spring_over_weight = -<F_s,y>/(m_I g_y) (paper's F_s, Fig. 6)\n";
     s += "# dp_over_p0, dt_over_t0: intruder run minus reference run at the intruder position; eq32_33 = (2 - exp(-dT/T0 + dP/P0)) rho_p/rho_I\n";
@@ -479,8 +500,13 @@ pub fn run_sweep(path: &Path, opts: &SweepOptions) -> Result<Vec<LiftResult>, St
         let refdir = opts
             .out
             .join(format!("ref_th{}_s{}_y{}", c.theta, c.seed, c.y0));
-        if !finished(&dir, &case_scene(&sw, &base, c)) {
-            continue;
+        match finished(&dir, &case_scene(&sw, &base, c)) {
+            Ok(true) => {}
+            Ok(false) => continue,
+            Err(e) => {
+                failures.push(format!("collecting {}: {e}", c.tag()));
+                continue;
+            }
         }
         match evaluate(&dir, Some(&refdir), sigma) {
             Ok(r) => {
@@ -495,7 +521,7 @@ pub fn run_sweep(path: &Path, opts: &SweepOptions) -> Result<Vec<LiftResult>, St
             Err(e) => failures.push(format!("evaluating {}: {e}", c.tag())),
         }
     }
-    write_table(&opts.out, &sw, &results).map_err(|e| e.to_string())?;
+    write_table(&opts.out, &sw, &results, opts.threads).map_err(|e| e.to_string())?;
     if let Err(e) = crate::app::plot::plot_sweep(&opts.out, &results) {
         failures.push(format!("plotting: {e}"));
     }
@@ -503,5 +529,38 @@ pub fn run_sweep(path: &Path, opts: &SweepOptions) -> Result<Vec<LiftResult>, St
         Ok(results)
     } else {
         Err(failures.join("\n"))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The sweep's collection reads a case's summary.json strictly: no file is an unfinished
+    /// case, a malformed one is an error with file, line and column (not a case to rerun).
+    #[test]
+    fn a_malformed_summary_is_an_error_not_an_unfinished_case() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let s = match load::load(&root.join("scenes/quick.ron")) {
+            Ok((s, _, _)) => s,
+            Err(e) => panic!("{}", e.message),
+        };
+        let d = std::env::temp_dir().join(format!("granlift-finished-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).unwrap();
+        assert_eq!(finished(&d, &s), Ok(false));
+        let steps = (s.time.duration / s.time.dt).round() as u64;
+        let p = d.join("summary.json");
+        std::fs::write(&p, format!("{{\"steps\": {steps}}}")).unwrap();
+        assert_eq!(finished(&d, &s), Ok(true));
+        std::fs::write(&p, "{\"steps\": 5}").unwrap();
+        assert_eq!(finished(&d, &s), Ok(false));
+        std::fs::write(&p, "{\n\"steps\": }").unwrap();
+        let e = finished(&d, &s).unwrap_err();
+        assert!(e.contains("summary.json:2:"), "{e}");
+        std::fs::write(&p, "{\"step\": 5}").unwrap();
+        let e = finished(&d, &s).unwrap_err();
+        assert!(e.contains("no field `steps`"), "{e}");
+        let _ = std::fs::remove_dir_all(&d);
     }
 }

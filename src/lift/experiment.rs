@@ -17,6 +17,7 @@
 use super::models::*;
 use super::stats::{block_average, mser};
 use super::voronoi::{Bounds, Site, radical_cell_volume};
+use crate::output::reader::{Table, f64_field, read_json};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -62,46 +63,18 @@ pub struct LiftResult {
     pub vdv_b93: Option<f64>,
     pub vdv_sigma: f64,
     pub archimedes: Option<f64>,
+    /// What made this evaluation (commit, compiler, threads, CPU); the run's own is in its
+    /// summary.json.
+    #[serde(default)]
+    pub provenance: crate::output::provenance::Provenance,
 }
 
-/// A CSV with `#` comments: the column names and the rows.
+/// A CSV with `#` comments: the column names and the rows (the strict reader of
+/// [`crate::output::reader`]: a malformed or missing value is an error with file, line and
+/// column).
 pub fn read_csv(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>), String> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-    let mut lines = text
-        .lines()
-        .filter(|l| !l.starts_with('#') && !l.is_empty());
-    let head: Vec<String> = lines
-        .next()
-        .ok_or_else(|| format!("{} is empty", path.display()))?
-        .split(',')
-        .map(|s| s.to_string())
-        .collect();
-    let rows = lines
-        .map(|l| {
-            l.split(',')
-                .map(|x| x.trim().parse::<f64>().unwrap_or(f64::NAN))
-                .collect()
-        })
-        .collect();
-    Ok((head, rows))
-}
-
-fn column(head: &[String], rows: &[Vec<f64>], name: &str) -> Result<Vec<f64>, String> {
-    let k = head
-        .iter()
-        .position(|h| h == name)
-        .ok_or_else(|| format!("no column {name}"))?;
-    Ok(rows
-        .iter()
-        .map(|r| r.get(k).copied().unwrap_or(f64::NAN))
-        .collect())
-}
-
-fn json(path: &Path) -> Result<serde_json::Value, String> {
-    let t = std::fs::read_to_string(path)
-        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-    serde_json::from_str(&t).map_err(|e| format!("{}: {e}", path.display()))
+    let t = Table::read(path)?;
+    Ok((t.columns, t.rows))
 }
 
 /// The time from which a thermo quantity is steady (MSER), and whether it is.
@@ -110,27 +83,30 @@ fn steady_from(t: &[f64], x: &[f64]) -> (f64, bool) {
     (t.get(k).copied().unwrap_or(0.0), ok)
 }
 
-/// Mean of a probe channel over a time window.
-fn probe_mean(dir: &Path, d_i: f64, t0: f64, t1: f64) -> Option<(f64, f64, usize)> {
-    let (h, rows) = read_csv(&dir.join("probe.csv")).ok()?;
+/// Mean of a probe channel over a time window (`None`: no probe.csv or no sample of d_I in
+/// the window; a malformed probe.csv is an error).
+fn probe_mean(dir: &Path, d_i: f64, t0: f64, t1: f64) -> Result<Option<(f64, f64, usize)>, String> {
+    let Some(tab) = Table::read_if_present(&dir.join("probe.csv"))? else {
+        return Ok(None);
+    };
     let (t, d, p, tt) = (
-        column(&h, &rows, "t_s").ok()?,
-        column(&h, &rows, "d_i_m").ok()?,
-        column(&h, &rows, "p_pa").ok()?,
-        column(&h, &rows, "temperature_j").ok()?,
+        tab.column("t_s")?,
+        tab.column("d_i_m")?,
+        tab.column("p_pa")?,
+        tab.column("temperature_j")?,
     );
     let sel: Vec<usize> = (0..t.len())
         .filter(|&k| (d[k] - d_i).abs() < 1e-9 && t[k] >= t0 && t[k] <= t1 + 1e-12)
         .collect();
     if sel.is_empty() {
-        return None;
+        return Ok(None);
     }
     let n = sel.len() as f64;
-    Some((
+    Ok(Some((
         sel.iter().map(|&k| p[k]).sum::<f64>() / n,
         sel.iter().map(|&k| tt[k]).sum::<f64>() / n,
         sel.len(),
-    ))
+    )))
 }
 
 /// The intruder's radical Voronoi solid fraction φ_I = V_I/Ṽ_I in a run's final state.
@@ -178,11 +154,11 @@ pub fn evaluate(dir: &Path, reference: Option<&Path>, sigma: f64) -> Result<Lift
     let m_i = intr.density * volume(intr.diameter);
     let weight = m_i * g_y;
     // steady state of the flow and of the spring
-    let (th, tr) = read_csv(&dir.join("thermo.csv"))?;
-    let t = column(&th, &tr, "t_s")?;
+    let thermo = Table::read(&dir.join("thermo.csv"))?;
+    let t = thermo.column("t_s")?;
     let (ke, ux) = (
-        column(&th, &tr, "kinetic_energy_j")?,
-        column(&th, &tr, "mean_ux_m_s")?,
+        thermo.column("kinetic_energy_j")?,
+        thermo.column("mean_ux_m_s")?,
     );
     let start = scene
         .output
@@ -200,9 +176,9 @@ pub fn evaluate(dir: &Path, reference: Option<&Path>, sigma: f64) -> Result<Lift
     let (tu, uu) = in_run(&ux);
     let (t_ke, ok_ke) = steady_from(&tk, &kk);
     let (t_ux, ok_ux) = steady_from(&tu, &uu);
-    let (sh, sr) = read_csv(&dir.join("tether.csv"))?;
-    let ts = column(&sh, &sr, "t_s")?;
-    let fs = column(&sh, &sr, "spring_force_n")?;
+    let tether = Table::read(&dir.join("tether.csv"))?;
+    let ts = tether.column("t_s")?;
+    let fs = tether.column("spring_force_n")?;
     let sel: Vec<usize> = (0..ts.len()).filter(|&i| ts[i] >= start).collect();
     let (t_s_all, f_s_all): (Vec<f64>, Vec<f64>) = (
         sel.iter().map(|&i| ts[i]).collect(),
@@ -237,34 +213,43 @@ pub fn evaluate(dir: &Path, reference: Option<&Path>, sigma: f64) -> Result<Lift
         blocks: nb,
         spring_over_weight: -mean_fs / weight,
         vdv_sigma: sigma,
+        provenance: crate::output::provenance::Provenance::current(),
         ..Default::default()
     };
-    if let Some((p1, t1v, _)) = probe_mean(dir, intr.diameter, t0, t1) {
+    if let Some((p1, t1v, _)) = probe_mean(dir, intr.diameter, t0, t1)? {
         r.p1_pa = p1;
         r.t1_j = t1v;
     }
+    // a damaged checkpoint is an error here, not a silently missing φ_I
+    crate::output::checkpoint::read_for(&dir.join("checkpoint.bin"), &scene)
+        .map_err(|e| e.to_string())?;
     r.phi_i = intruder_phi_i(dir, &scene);
     let rho_ratio = rho_p / intr.density;
     let d = r.d_over_dp;
     if let Some(refdir) = reference {
-        let s = json(&refdir.join("summary.json"))?;
-        let phi = s["phi_bulk"].as_f64();
-        let h_c = s["h_c_m"].as_f64();
+        let sp = refdir.join("summary.json");
+        let s: serde_json::Value = read_json(&sp)?;
+        let phi = f64_field(&s, "phi_bulk", &sp, true)?;
+        let h_c = f64_field(&s, "h_c_m", &sp, true)?;
         r.phi = phi;
-        r.i_theta = s["I_theta"].as_f64();
+        // absent when the reference run has no CG profiles
+        r.i_theta = f64_field(&s, "I_theta", &sp, false)?;
         if let (Some(phi), Some(h_c)) = (phi, h_c) {
             r.p0_hydrostatic_pa = Some(rho_p * phi * g_y * (h_c - intr.y0));
         }
         // μ at y0 from the reference CG profile
-        if let Ok((ph, pr)) = read_csv(&refdir.join("profiles.csv"))
-            && let (Ok(y), Ok(mu)) = (column(&ph, &pr, "y_m"), column(&ph, &pr, "mu_bulk"))
-            && let Some(k) = y.iter().position(|&v| v >= intr.y0)
+        // (no mu_bulk column: the reference run has no CG profiles)
+        if let Some(prof) = Table::read_if_present(&refdir.join("profiles.csv"))?
+            && prof.has("mu_bulk")
         {
-            r.mu_bulk = Some(mu[k]);
+            let (y, mu) = (prof.column("y_m")?, prof.column("mu_bulk")?);
+            if let Some(k) = y.iter().position(|&v| v >= intr.y0) {
+                r.mu_bulk = Some(mu[k]);
+            }
         }
         // the reference probe over its whole window
         if let Some((p0, t0v, _)) =
-            probe_mean(refdir, intr.diameter, f64::NEG_INFINITY, f64::INFINITY)
+            probe_mean(refdir, intr.diameter, f64::NEG_INFINITY, f64::INFINITY)?
         {
             r.p0_pa = Some(p0);
             r.t0_j = Some(t0v);

@@ -1,10 +1,26 @@
 //! Checkpoints: the full state of a run in one file, written atomically.
 //!
-//! Layout (little endian): the magic `GRANLIFT-CKPT\n`, a u32 format version, a u64 length
-//! and that many bytes of JSON metadata ([`CheckpointMeta`]: step, scene hash, list
-//! bookkeeping, output stream lengths, the runner's accumulators), then the arrays:
-//! mobile ids (u32), species (u8), x, v, ω, F, τ, x_ref (3 × f64 each), glued ids, species and
-//! centres, then the contact histories as (owner id u32, partner key u32, ξ 3 × f64).
+//! Layout (little endian), format 2: the magic `GRANLIFT-CKPT\n` (14 bytes), a u32 format
+//! version, a u64 length and that many bytes of JSON metadata ([`CheckpointMeta`]: step,
+//! scene hash, list bookkeeping, output stream lengths, the runner's accumulators), then the
+//! arrays: mobile ids (u32), species (u8), x, v, ω, F, τ, x_ref (3 × f64 each), glued ids,
+//! species and centres, then the contact histories as (owner id u32, partner key u32,
+//! ξ 3 × f64), and last the 32-byte SHA-256 of every byte before it. The metadata stays at
+//! byte 26 in every format, so a tool can read the step of a checkpoint without this code.
+//!
+//! Reading checks, in this order, and each failure is a [`CheckpointError`] naming the file,
+//! what is wrong and what to do: the magic (not a checkpoint), the version (see the policy),
+//! the checksum (a truncated file is told apart from a corrupt one by comparing its length
+//! with the length its metadata implies), then the structure (lengths, trailing bytes).
+//!
+//! Policy for formats:
+//! - format 2 (this binary writes it): checksummed; read.
+//! - format 1 (granlift 0.1.0 before checksums; its header already said version 1, so it is
+//!   the "unversioned" format of the docs): the same layout without the checksum; read, and
+//!   reported as "format 1 (no checksum)" so the caller can say that its integrity is
+//!   unchecked. Its truncation is still detected by the structure checks.
+//! - any other version (a newer granlift, or garbage): refused, naming the version found and
+//!   the versions this binary reads ([`READS`]); nothing is guessed.
 //!
 //! Restoring rebuilds the neighbour lists from x_ref in the stored order, which reproduces
 //! them exactly, so a resumed run is bit-identical to an uninterrupted one at any step.
@@ -15,8 +31,14 @@ use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
 const MAGIC: &[u8] = b"GRANLIFT-CKPT\n";
-/// Current format version.
-pub const VERSION: u32 = 1;
+/// The format version this binary writes.
+pub const VERSION: u32 = 2;
+/// The format versions this binary reads.
+pub const READS: [u32; 2] = [1, 2];
+/// Bytes of the checksum trailer (SHA-256) of format 2.
+const SUM_LEN: usize = 32;
+/// Bytes of the fixed header: magic, version, metadata length.
+const HEAD_LEN: usize = 14 + 4 + 8;
 
 /// Everything of a checkpoint that is not a per-particle array.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
@@ -51,6 +73,8 @@ pub struct Checkpoint {
     pub meta: CheckpointMeta,
     pub state: State,
     pub history: Vec<(u32, u32, DVec3)>,
+    /// The format version it was read from (see the module's policy).
+    pub format: u32,
 }
 
 /// Errors reading a checkpoint.
@@ -58,11 +82,33 @@ pub struct Checkpoint {
 pub enum CheckpointError {
     #[error("cannot read checkpoint {path}: {err}")]
     Io { path: String, err: std::io::Error },
-    #[error("{path} is not a granlift checkpoint (bad magic)")]
+    #[error(
+        "{path} is not a granlift checkpoint (it does not start with the checkpoint magic); \
+         give a run folder or the checkpoint.bin a run wrote"
+    )]
     Magic { path: String },
-    #[error("{path} has checkpoint format version {found}, this granlift reads version {VERSION}")]
+    #[error(
+        "checkpoint {path} was written in checkpoint format {found}, which this granlift \
+         ({}) does not read: it reads formats {}. Use the granlift that wrote it \
+         (a newer one, if {found} > {VERSION}), or start afresh (`granlift run SCENE --force`).",
+        env!("CARGO_PKG_VERSION"),
+        READS.map(|v| v.to_string()).join(" and ")
+    )]
     Version { path: String, found: u32 },
-    #[error("checkpoint {path} is truncated or corrupt: {what}")]
+    #[error(
+        "checkpoint {path} is truncated: it has {found} bytes, a complete one with its \
+         metadata has {expected}. It cannot be resumed; start afresh (`granlift run SCENE \
+         --force`), or restore the file from a copy."
+    )]
+    Truncated {
+        path: String,
+        found: usize,
+        expected: usize,
+    },
+    #[error(
+        "checkpoint {path} is corrupt: {what}. It cannot be resumed; start afresh \
+         (`granlift run SCENE --force`), or restore the file from a copy."
+    )]
     Corrupt { path: String, what: String },
 }
 
@@ -114,7 +160,46 @@ pub fn encode(meta: &CheckpointMeta, st: &State, history: &[(u32, u32, DVec3)]) 
         out.extend_from_slice(&p.to_le_bytes());
         put_v3(&mut out, std::slice::from_ref(x));
     }
+    let sum = sha256(&out);
+    out.extend_from_slice(&sum);
     out
+}
+
+fn sha256(b: &[u8]) -> [u8; SUM_LEN] {
+    use sha2::{Digest, Sha256};
+    Sha256::digest(b).into()
+}
+
+/// The byte length of a complete format-`version` checkpoint with this metadata (of
+/// `meta_len` bytes): header, metadata, arrays, checksum.
+fn expected_len(version: u32, meta_len: usize, m: &CheckpointMeta) -> usize {
+    let per_mobile = 4 + 1 + 6 * 24;
+    let per_glued = 4 + 1 + 24;
+    let per_history = 4 + 4 + 24;
+    let sum = if version >= 2 { SUM_LEN } else { 0 };
+    HEAD_LEN
+        + meta_len
+        + m.n.saturating_mul(per_mobile)
+        + m.n_glued.saturating_mul(per_glued)
+        + m.n_history.saturating_mul(per_history)
+        + sum
+}
+
+/// The format version of a checkpoint's bytes, after its magic (`None`: not a checkpoint).
+pub fn format_of(bytes: &[u8]) -> Option<u32> {
+    if bytes.len() < MAGIC.len() + 4 || &bytes[..MAGIC.len()] != MAGIC {
+        return None;
+    }
+    let v = &bytes[MAGIC.len()..MAGIC.len() + 4];
+    Some(u32::from_le_bytes([v[0], v[1], v[2], v[3]]))
+}
+
+/// How a format is named in messages.
+pub fn format_name(version: u32) -> String {
+    match version {
+        1 => "format 1 (no checksum)".into(),
+        v => format!("format {v}"),
+    }
 }
 
 struct Reader<'a> {
@@ -125,7 +210,7 @@ struct Reader<'a> {
 
 impl<'a> Reader<'a> {
     fn take(&mut self, n: usize) -> Result<&'a [u8], CheckpointError> {
-        if self.pos + n > self.b.len() {
+        if self.pos.checked_add(n).is_none_or(|e| e > self.b.len()) {
             return Err(CheckpointError::Corrupt {
                 path: self.path.into(),
                 what: format!("needs {} more bytes at offset {}", n, self.pos),
@@ -171,22 +256,86 @@ pub fn decode(
         pos: 0,
         path,
     };
-    if r.take(MAGIC.len()).ok() != Some(MAGIC) {
+    let Some(version) = format_of(bytes) else {
+        // a prefix of the header (an empty file included) is a cut checkpoint, not a stranger
+        let head = &bytes[..bytes.len().min(MAGIC.len())];
+        if bytes.len() < MAGIC.len() + 4 && MAGIC.starts_with(head) {
+            return Err(CheckpointError::Truncated {
+                path: path.into(),
+                found: bytes.len(),
+                expected: HEAD_LEN,
+            });
+        }
         return Err(CheckpointError::Magic { path: path.into() });
-    }
-    let version = r.u32()?;
-    if version != VERSION {
+    };
+    if !READS.contains(&version) {
         return Err(CheckpointError::Version {
             path: path.into(),
             found: version,
         });
     }
-    let len = r.u64()? as usize;
-    let meta: CheckpointMeta =
-        serde_json::from_slice(r.take(len)?).map_err(|e| CheckpointError::Corrupt {
+    r.pos = MAGIC.len() + 4;
+    // the metadata as far as it can be read: it says how long the file should be, which
+    // tells a truncated file from a corrupt one
+    let len = r.u64().map_err(|_| CheckpointError::Truncated {
+        path: path.into(),
+        found: bytes.len(),
+        expected: HEAD_LEN,
+    })?;
+    let len = usize::try_from(len).unwrap_or(usize::MAX);
+    let meta_bytes = bytes.get(HEAD_LEN..HEAD_LEN.saturating_add(len));
+    let meta: Option<CheckpointMeta> = meta_bytes.and_then(|b| serde_json::from_slice(b).ok());
+    let truncated = |m: &CheckpointMeta| {
+        let expected = expected_len(version, len, m);
+        (bytes.len() < expected).then(|| CheckpointError::Truncated {
             path: path.into(),
-            what: format!("metadata: {e}"),
-        })?;
+            found: bytes.len(),
+            expected,
+        })
+    };
+    let mut end = bytes.len();
+    if version >= 2 {
+        let ok = bytes.len() >= HEAD_LEN + SUM_LEN && {
+            let (body, sum) = bytes.split_at(bytes.len() - SUM_LEN);
+            sha256(body)[..] == sum[..]
+        };
+        if !ok {
+            if let Some(e) = meta.as_ref().and_then(truncated) {
+                return Err(e);
+            }
+            return Err(CheckpointError::Corrupt {
+                path: path.into(),
+                what: "its SHA-256 checksum does not match its contents (bytes were changed)"
+                    .into(),
+            });
+        }
+        end -= SUM_LEN;
+    }
+    let Some(meta) = meta else {
+        return Err(match meta_bytes {
+            None => CheckpointError::Truncated {
+                path: path.into(),
+                found: bytes.len(),
+                expected: HEAD_LEN.saturating_add(len),
+            },
+            Some(b) => CheckpointError::Corrupt {
+                path: path.into(),
+                what: format!(
+                    "its metadata is not valid: {}",
+                    serde_json::from_slice::<CheckpointMeta>(b)
+                        .err()
+                        .map(|e| e.to_string())
+                        .unwrap_or_default()
+                ),
+            },
+        });
+    };
+    if let Some(e) = truncated(&meta) {
+        return Err(e);
+    }
+    let bytes = &bytes[..end];
+    r.b = bytes;
+    r.pos = HEAD_LEN + len;
     let n = meta.n;
     let id = r.u32s(n)?;
     let species = r.take(n)?.to_vec();
@@ -210,7 +359,10 @@ pub fn decode(
     if r.pos != bytes.len() {
         return Err(CheckpointError::Corrupt {
             path: path.into(),
-            what: format!("{} trailing bytes", bytes.len() - r.pos),
+            what: format!(
+                "{} bytes follow the last contact history",
+                bytes.len() - r.pos
+            ),
         });
     }
     let mut state = State {
@@ -241,6 +393,7 @@ pub fn decode(
         meta,
         state,
         history,
+        format: version,
     })
 }
 
@@ -281,4 +434,136 @@ pub fn read_for(
             .unwrap_or(0.0)
     };
     read(path, &radius)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A checkpoint written by granlift 0.1.0 before checksums (format 1), of the 20-particle
+    /// scene `tests/fixtures/checkpoint_format1.ron` after 200 steps.
+    const FORMAT1: &[u8] = include_bytes!("../../tests/fixtures/checkpoint_format1.bin");
+
+    fn radius(s: u8) -> f64 {
+        [0.0025, 0.005][s as usize % 2]
+    }
+
+    fn legacy() -> Checkpoint {
+        decode(FORMAT1, "v1.bin", &radius).expect("format 1 is read")
+    }
+
+    #[test]
+    fn format_1_is_read_and_named() {
+        let ck = legacy();
+        assert_eq!(ck.format, 1);
+        assert_eq!(format_of(FORMAT1), Some(1));
+        assert_eq!(format_name(1), "format 1 (no checksum)");
+        assert_eq!(
+            (ck.meta.step, ck.state.n(), ck.state.glued.len()),
+            (200, 20, 6)
+        );
+        // every position is a real one (the fixture's box is 0.03 m wide and the flow low)
+        assert!(ck.state.kin.iter().all(|k| k.x.is_finite() && k.x.y < 0.1));
+    }
+
+    #[test]
+    fn format_2_round_trips_and_ends_with_its_checksum() {
+        let ck = legacy();
+        let bytes = encode(&ck.meta, &ck.state, &ck.history);
+        assert_eq!(format_of(&bytes), Some(VERSION));
+        // format 2 is format 1 with the version changed and the SHA-256 appended: the same
+        // metadata offset and the same arrays (the metadata JSON itself is re-serialised)
+        let meta_len = |b: &[u8]| u64::from_le_bytes(b[18..26].try_into().unwrap()) as usize;
+        let (m2, m1) = (meta_len(&bytes), meta_len(FORMAT1));
+        assert_eq!(
+            &bytes[HEAD_LEN + m2..bytes.len() - SUM_LEN],
+            &FORMAT1[HEAD_LEN + m1..]
+        );
+        assert_eq!(
+            &bytes[bytes.len() - SUM_LEN..],
+            &sha256(&bytes[..bytes.len() - SUM_LEN])
+        );
+        let back = decode(&bytes, "v2.bin", &radius).unwrap();
+        assert_eq!(back.format, 2);
+        assert_eq!(back.state, ck.state);
+        assert_eq!(back.history, ck.history);
+        // the accumulators are a serde_json::Value, whose float parsing is not exact to the
+        // last bit (serde_json without `float_roundtrip`), so they are compared apart
+        let blank = |m: &CheckpointMeta| CheckpointMeta {
+            observers: serde_json::Value::Null,
+            ..m.clone()
+        };
+        assert_eq!(blank(&back.meta), blank(&ck.meta));
+        assert_eq!(
+            back.meta.observers["slab"]["samples"],
+            ck.meta.observers["slab"]["samples"]
+        );
+    }
+
+    #[test]
+    fn a_truncated_checkpoint_says_so_at_every_length() {
+        let ck = legacy();
+        let bytes = encode(&ck.meta, &ck.state, &ck.history);
+        for cut in [
+            0,
+            5,
+            14,
+            20,
+            30,
+            HEAD_LEN + 100,
+            bytes.len() / 2,
+            bytes.len() - 1,
+        ] {
+            let e = decode(&bytes[..cut], "t.bin", &radius).unwrap_err();
+            match (cut, &e) {
+                (
+                    _,
+                    CheckpointError::Truncated {
+                        found, expected, ..
+                    },
+                ) => {
+                    assert_eq!(*found, cut);
+                    assert!(*expected > cut, "{e}");
+                }
+                // the metadata itself cut in the middle is not JSON any more
+                (_, CheckpointError::Corrupt { .. }) if cut < HEAD_LEN + 1000 => {}
+                _ => panic!("cut at {cut}: {e}"),
+            }
+        }
+        // a format-1 file has no checksum, but its length is still checked
+        let e = decode(&FORMAT1[..FORMAT1.len() - 7], "t1.bin", &radius).unwrap_err();
+        assert!(matches!(e, CheckpointError::Truncated { .. }), "{e}");
+    }
+
+    #[test]
+    fn any_flipped_byte_is_caught() {
+        let ck = legacy();
+        let bytes = encode(&ck.meta, &ck.state, &ck.history);
+        for k in (MAGIC.len() + 4..bytes.len()).step_by(97) {
+            let mut b = bytes.clone();
+            b[k] ^= 0x10;
+            let e = decode(&b, "f.bin", &radius).unwrap_err();
+            assert!(
+                matches!(
+                    e,
+                    CheckpointError::Corrupt { .. } | CheckpointError::Truncated { .. }
+                ),
+                "byte {k}: {e}"
+            );
+        }
+    }
+
+    #[test]
+    fn an_unknown_version_is_refused_with_both_versions_named() {
+        let ck = legacy();
+        let mut bytes = encode(&ck.meta, &ck.state, &ck.history);
+        bytes[MAGIC.len()..MAGIC.len() + 4].copy_from_slice(&7u32.to_le_bytes());
+        let e = decode(&bytes, "v7.bin", &radius).unwrap_err().to_string();
+        assert!(
+            e.contains("format 7") && e.contains("formats 1 and 2"),
+            "{e}"
+        );
+        let e = decode(b"not a checkpoint at all", "x.bin", &radius).unwrap_err();
+        assert!(matches!(e, CheckpointError::Magic { .. }), "{e}");
+    }
 }

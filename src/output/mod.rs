@@ -6,5 +6,8 @@ pub mod checkpoint;
 pub mod csv;
 pub mod frames;
 pub mod progress;
+pub mod provenance;
+pub mod reader;
+pub mod run_folder;
 pub mod summary;
 pub mod timing;

@@ -7,6 +7,10 @@ use std::collections::BTreeMap;
 #[derive(Debug, Clone, Default, Serialize, Deserialize, PartialEq)]
 pub struct Summary {
     pub granlift_version: String,
+    /// What made the run: commit, compiler, SIMD path, threads, CPU (absent in the summaries
+    /// of granlift before provenance, hence the default).
+    #[serde(default)]
+    pub provenance: crate::output::provenance::Provenance,
     pub scene: String,
     /// Mobile bed particles (the intruder and explicit particles counted apart).
     pub particles: usize,

@@ -686,6 +686,17 @@ fn simd_level() -> u8 {
     })
 }
 
+/// The contact kernel this process runs, as [`simd_level`] chooses it at run time: `avx512f`,
+/// `avx2` or `scalar` (no SIMD extension, or `GRANLIFT_NO_SIMD` set). Recorded in every
+/// output's provenance.
+pub fn simd_path() -> &'static str {
+    match simd_level() {
+        2 => "avx512f",
+        1 => "avx2",
+        _ => "scalar",
+    }
+}
+
 /// Evaluate one block with the widest kernel this CPU has (all give the same bits).
 fn small_block<L: Law>(c: &Ctx, ss: &SsRefs, i0: usize, i1: usize, o: &mut BlockOut) {
     match simd_level() {
