@@ -404,5 +404,9 @@ fn every_output_records_commit_compiler_simd_threads_and_cpu() {
         serde_json::from_slice(&std::fs::read(d.join("lift.json")).unwrap()).unwrap();
     assert_eq!(l["provenance"]["git_commit"], head.as_str());
     assert_eq!(l["provenance"]["rustc"], rustc.as_str());
+    assert_eq!(
+        l["run_provenance"], s["provenance"],
+        "the run's, from its summary.json"
+    );
     let _ = std::fs::remove_dir_all(d);
 }

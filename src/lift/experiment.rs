@@ -63,10 +63,13 @@ pub struct LiftResult {
     pub vdv_b93: Option<f64>,
     pub vdv_sigma: f64,
     pub archimedes: Option<f64>,
-    /// What made this evaluation (commit, compiler, threads, CPU); the run's own is in its
-    /// summary.json.
+    /// What made this evaluation (commit, compiler, threads, CPU).
     #[serde(default)]
     pub provenance: crate::output::provenance::Provenance,
+    /// What made the evaluated run (its summary.json's; `None` for a run by a granlift
+    /// before provenance, or one without a summary).
+    #[serde(default)]
+    pub run_provenance: Option<crate::output::provenance::Provenance>,
 }
 
 /// A CSV with `#` comments: the column names and the rows (the strict reader of
@@ -220,6 +223,13 @@ pub fn evaluate(dir: &Path, reference: Option<&Path>, sigma: f64) -> Result<Lift
         r.p1_pa = p1;
         r.t1_j = t1v;
     }
+    let run_summary: Option<serde_json::Value> =
+        crate::output::reader::read_json_if_present(&dir.join("summary.json"))?;
+    r.run_provenance = run_summary
+        .and_then(|v| v.get("provenance").cloned())
+        .map(serde_json::from_value)
+        .transpose()
+        .map_err(|e| format!("{}/summary.json: provenance: {e}", dir.display()))?;
     // a damaged checkpoint is an error here, not a silently missing φ_I
     crate::output::checkpoint::read_for(&dir.join("checkpoint.bin"), &scene)
         .map_err(|e| e.to_string())?;
