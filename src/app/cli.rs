@@ -15,6 +15,9 @@ pub struct Cli {
     pub command: Command,
 }
 
+// parsed once per process: the size of the largest variant (`sweep`, with its SLURM options)
+// costs nothing worth boxing for
+#[allow(clippy::large_enum_variant)]
 #[derive(Subcommand)]
 pub enum Command {
     /// Run a scene.
@@ -78,6 +81,9 @@ pub enum Command {
         /// Print the run folders and stop.
         #[arg(long)]
         plan: bool,
+        /// SLURM: submit, status, and the entries of the batch scripts.
+        #[command(flatten)]
+        slurm: crate::app::slurm::args::SlurmArgs,
     },
     /// Write a run's state (checkpoint) as a LAMMPS data file (atom_style sphere, SI units).
     ExportLammps {

@@ -59,7 +59,19 @@ pub fn execute(command: Command) -> Result<(), Failure> {
             cache,
             quiet,
             plan,
+            slurm,
         } => {
+            if crate::app::slurm::command::execute(
+                &sweep,
+                out.clone(),
+                threads,
+                cache.clone(),
+                quiet,
+                &slurm,
+                || default_out(&sweep, "sweep"),
+            )? {
+                return Ok(());
+            }
             let out = out.unwrap_or_else(|| default_out(&sweep, "sweep"));
             let threads = threads.unwrap_or((cores() / jobs.max(1)).max(1));
             let opts = sweep::SweepOptions {
@@ -179,6 +191,7 @@ pub fn execute(command: Command) -> Result<(), Failure> {
                     t,
                     dir,
                     scene,
+                    ..
                 }) => Err(Failure {
                     code: 130,
                     message: Some(format!(

@@ -15,8 +15,6 @@ use crate::systems::watchdog;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 /// How to run.
@@ -54,6 +52,8 @@ pub enum RunError {
         "interrupted at step {step} (t = {t:.4} s); a checkpoint is in {dir}.\nResume with: granlift run {scene} --resume --out {dir}"
     )]
     Interrupted {
+        /// The signal that stopped the run (`None`: `--stop-after-steps`).
+        signal: Option<i32>,
         step: u64,
         t: f64,
         dir: String,
@@ -272,7 +272,7 @@ struct Runner<'a> {
     floor: f64,
     bin: f64,
     profile_start: u64,
-    interrupt: Arc<AtomicBool>,
+    interrupt: crate::app::interrupt::Interrupts,
     pcfg: crate::app::probes::ProbeConfig,
 }
 
@@ -605,9 +605,7 @@ pub fn run(mut scene: Scene, scene_path: &Path, opts: &RunOptions) -> Result<Sum
         scene.time.duration = d;
     }
     std::fs::create_dir_all(&opts.out).map_err(io("creating the output folder"))?;
-    let interrupt = Arc::new(AtomicBool::new(false));
-    let _ = signal_hook::flag::register(signal_hook::consts::SIGINT, Arc::clone(&interrupt));
-    let _ = signal_hook::flag::register(signal_hook::consts::SIGTERM, Arc::clone(&interrupt));
+    let interrupt = crate::app::interrupt::Interrupts::install();
     let model = crate::scene::resolve(&scene);
     let filled = fill_defaults(&scene, &model);
     let (sim, obs, streams) = if opts.resume {
@@ -799,7 +797,7 @@ impl Runner<'_> {
                 || next.is_multiple_of(watch_every)
                 || self.pcfg.due(next);
             // decided before the step, so that a step whose end is observed is not fused
-            let interrupted = self.interrupt.load(Ordering::Relaxed)
+            let interrupted = self.interrupt.received().is_some()
                 || self
                     .opts
                     .stop_after_steps
@@ -856,6 +854,7 @@ impl Runner<'_> {
                             .as_bytes(),
                     );
                     return Err(RunError::Interrupted {
+                        signal: self.interrupt.received(),
                         step: self.sim.state.step,
                         t: self.sim.time(),
                         dir: self.opts.out.display().to_string(),

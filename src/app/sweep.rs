@@ -59,6 +59,9 @@ pub struct Sweep {
     /// Scale Σ of van der Vaart's Saffman term (S = Σ ρ_p g_y d_p²); default π/6.
     #[serde(default)]
     pub vdv_sigma: Option<f64>,
+    /// Site options of `--slurm` (partition, account, ...); the command line overrides them.
+    #[serde(default)]
+    pub slurm: Option<crate::app::slurm::site::Site>,
 }
 
 fn one() -> Vec<f64> {
@@ -95,6 +98,10 @@ impl Case {
         )
     }
 }
+
+/// Particle-steps per second and core that `--plan` converts to core-hours: the developed
+/// chute25 flow on one core of this project's 2-core VMs (README, Performance).
+pub const PLAN_RATE: f64 = 1.2e7;
 
 /// Sweep options from the command line.
 #[derive(Debug, Clone)]
@@ -232,7 +239,7 @@ pub fn case_scene(sw: &Sweep, base: &Scene, c: &Case) -> Scene {
 }
 
 /// Whether a run folder holds a finished run of `scene`.
-fn finished(dir: &Path, scene: &Scene) -> bool {
+pub fn finished(dir: &Path, scene: &Scene) -> bool {
     let Ok(t) = std::fs::read_to_string(dir.join("summary.json")) else {
         return false;
     };
@@ -243,36 +250,242 @@ fn finished(dir: &Path, scene: &Scene) -> bool {
     v["steps"].as_u64() == Some(steps)
 }
 
-/// A run to do: its scene file, folder, and the folder it starts from.
-struct Job {
-    label: String,
-    scene: PathBuf,
-    out: PathBuf,
-    from: Option<PathBuf>,
+/// What a task of a sweep computes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+pub enum Kind {
+    /// The developed flow of a (θ, seed), cached by its scene's hash.
+    Flow,
+    /// The reference run of a (θ, seed, y0).
+    Reference,
+    /// One intruder case.
+    Case,
 }
 
-fn prepare(
-    scene: &Scene,
-    dir: &Path,
-    from: Option<PathBuf>,
-    label: String,
-) -> Result<Option<Job>, String> {
-    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
-    let file = dir.join("input.ron");
-    write_atomic(&file, to_ron(scene).as_bytes()).map_err(|e| e.to_string())?;
-    if finished(dir, scene) {
+impl Kind {
+    pub fn name(self) -> &'static str {
+        match self {
+            Kind::Flow => "flow",
+            Kind::Reference => "ref",
+            Kind::Case => "case",
+        }
+    }
+
+    pub fn parse(s: &str) -> Option<Kind> {
+        match s {
+            "flow" => Some(Kind::Flow),
+            "ref" => Some(Kind::Reference),
+            "case" => Some(Kind::Case),
+            _ => None,
+        }
+    }
+}
+
+/// One run of a sweep: its scene, its folder and the folder it starts from.
+#[derive(Debug, Clone)]
+pub struct Task {
+    pub kind: Kind,
+    /// Position among the tasks of its kind.
+    pub index: usize,
+    pub label: String,
+    pub scene: Scene,
+    pub dir: PathBuf,
+    /// The developed flow it starts from (`None` for a flow).
+    pub from: Option<PathBuf>,
+    /// Index of its flow among the flows.
+    pub flow: usize,
+    /// For a case: index of the reference run of its (θ, seed, y0); for a reference, its own.
+    pub group: usize,
+}
+
+impl Task {
+    /// `kind:index`, the name a task has on the command line and in the SLURM ledger.
+    pub fn id(&self) -> String {
+        format!("{}:{}", self.kind.name(), self.index)
+    }
+}
+
+/// Every run of a sweep, in the order the local sweep runs them.
+#[derive(Debug, Clone)]
+pub struct Plan {
+    pub sweep: Sweep,
+    pub base: Scene,
+    pub out: PathBuf,
+    pub cache: PathBuf,
+    pub cases: Vec<Case>,
+    pub flows: Vec<Task>,
+    pub refs: Vec<Task>,
+    /// The intruder cases, in the order of [`Plan::cases`].
+    pub runs: Vec<Task>,
+}
+
+impl Plan {
+    /// The plan of the sweep file `path` into `out` (developed flows in `cache`, default
+    /// `<out>/../cache`).
+    pub fn load(path: &Path, out: &Path, cache: Option<&Path>) -> Result<Plan, String> {
+        let sw = load_sweep(path)?;
+        let base_path = path.parent().unwrap_or(Path::new(".")).join(&sw.base);
+        let (base, _, _) =
+            load::load(&base_path).map_err(|e| format!("{:?}", miette::Report::new(e)))?;
+        let cache = cache
+            .map(Path::to_path_buf)
+            .unwrap_or_else(|| out.parent().unwrap_or(Path::new(".")).join("cache"));
+        let all = cases(&sw, &base);
+        let mut pairs: Vec<(f64, u64)> = all.iter().map(|c| (c.theta, c.seed)).collect();
+        pairs.dedup();
+        pairs.sort_by(|a, b| a.partial_cmp(b).unwrap_or(std::cmp::Ordering::Equal));
+        pairs.dedup();
+        let mut y0s: Vec<f64> = all.iter().map(|c| c.y0).collect();
+        y0s.sort_by(f64::total_cmp);
+        y0s.dedup();
+        let flows: Vec<Task> = pairs
+            .iter()
+            .enumerate()
+            .map(|(k, &(th, seed))| {
+                let s = dev_scene(&sw, &base, th, seed);
+                Task {
+                    kind: Kind::Flow,
+                    index: k,
+                    label: format!("develop θ={th}° seed {seed}"),
+                    dir: cache.join(format!("dev_{}", hash_of(&s))),
+                    scene: s,
+                    from: None,
+                    flow: k,
+                    group: 0,
+                }
+            })
+            .collect();
+        let flow_of = |th: f64, seed: u64| {
+            pairs
+                .iter()
+                .position(|&p| p == (th, seed))
+                .expect("every case's (θ, seed) is a flow")
+        };
+        let mut refs = vec![];
+        for (f, &(th, seed)) in pairs.iter().enumerate() {
+            for &y0 in &y0s {
+                let k = refs.len();
+                refs.push(Task {
+                    kind: Kind::Reference,
+                    index: k,
+                    label: format!("reference θ={th}° seed {seed} y0={y0}"),
+                    scene: ref_scene(&sw, &base, th, seed, y0),
+                    dir: out.join(format!("ref_th{th}_s{seed}_y{y0}")),
+                    from: Some(flows[f].dir.clone()),
+                    flow: f,
+                    group: k,
+                });
+            }
+        }
+        let runs = all
+            .iter()
+            .enumerate()
+            .map(|(k, c)| {
+                let f = flow_of(c.theta, c.seed);
+                let y = y0s.iter().position(|&y| y == c.y0).unwrap_or(0);
+                Task {
+                    kind: Kind::Case,
+                    index: k,
+                    label: format!("case {}", c.tag()),
+                    scene: case_scene(&sw, &base, c),
+                    dir: out.join(format!("case_{}", c.tag())),
+                    from: Some(flows[f].dir.clone()),
+                    flow: f,
+                    group: f * y0s.len() + y,
+                }
+            })
+            .collect();
+        Ok(Plan {
+            sweep: sw,
+            base,
+            out: out.to_path_buf(),
+            cache,
+            cases: all,
+            flows,
+            refs,
+            runs,
+        })
+    }
+
+    /// Particle-steps of the flows, the references and the cases (mobile particles × the
+    /// steps each runs: a flow from t = 0, the others from the developed state).
+    pub fn particle_steps(&self) -> [f64; 3] {
+        let of = |ts: &[Task]| -> f64 {
+            ts.iter()
+                .map(|t| {
+                    let d = crate::scene::derived::derive(&t.scene);
+                    let from = if t.from.is_some() {
+                        (self.sweep.develop / t.scene.time.dt).round()
+                    } else {
+                        0.0
+                    };
+                    d.mobile as f64 * (d.steps as f64 - from).max(0.0)
+                })
+                .sum()
+        };
+        [of(&self.flows), of(&self.refs), of(&self.runs)]
+    }
+
+    /// The tasks of one kind.
+    pub fn tasks(&self, kind: Kind) -> &[Task] {
+        match kind {
+            Kind::Flow => &self.flows,
+            Kind::Reference => &self.refs,
+            Kind::Case => &self.runs,
+        }
+    }
+
+    /// Every task: flows, references, cases.
+    pub fn all(&self) -> impl Iterator<Item = &Task> {
+        self.flows.iter().chain(&self.refs).chain(&self.runs)
+    }
+
+    /// The task named `kind:index`.
+    pub fn task(&self, kind: Kind, index: usize) -> Result<&Task, String> {
+        self.tasks(kind).get(index).ok_or_else(|| {
+            format!(
+                "this sweep has no {}:{index} (it has {} {} tasks, 0 to {})",
+                kind.name(),
+                self.tasks(kind).len(),
+                kind.name(),
+                self.tasks(kind).len().saturating_sub(1)
+            )
+        })
+    }
+
+    /// A digest of every task's folder and scene: two plans with the same identity run the
+    /// same computations into the same folders.
+    pub fn identity(&self) -> String {
+        use sha2::{Digest, Sha256};
+        let mut h = Sha256::new();
+        for t in self.all() {
+            h.update(t.id().as_bytes());
+            h.update(t.dir.to_string_lossy().as_bytes());
+            h.update(crate::output::checkpoint::scene_hash(&t.scene).as_bytes());
+            h.update(t.scene.time.duration.to_le_bytes());
+        }
+        h.finalize()
+            .iter()
+            .take(8)
+            .map(|b| format!("{b:02x}"))
+            .collect()
+    }
+}
+
+/// Write a task's `input.ron`; `None` when its folder already holds the finished run.
+fn prepare(t: &Task) -> Result<Option<&Task>, String> {
+    std::fs::create_dir_all(&t.dir)
+        .map_err(|e| format!("cannot create {}: {e}", t.dir.display()))?;
+    write_atomic(&t.dir.join("input.ron"), to_ron(&t.scene).as_bytes())
+        .map_err(|e| e.to_string())?;
+    if finished(&t.dir, &t.scene) {
         return Ok(None);
     }
-    Ok(Some(Job {
-        label,
-        scene: file,
-        out: dir.to_path_buf(),
-        from,
-    }))
+    Ok(Some(t))
 }
 
-/// Run jobs, `jobs` at a time; returns the failures.
-fn run_jobs(list: Vec<Job>, opts: &SweepOptions) -> Vec<String> {
+/// Run tasks, `jobs` at a time, each as `granlift sweep SWEEP --run-task KIND:INDEX` (the
+/// entry a SLURM batch task calls too, [`crate::app::sweep_task`]); returns the failures.
+fn run_jobs(sweep: &Path, plan: &Plan, list: Vec<&Task>, opts: &SweepOptions) -> Vec<String> {
     let exe = std::env::current_exe().unwrap_or_else(|_| PathBuf::from("granlift"));
     let mut pending = list.into_iter();
     let mut running: Vec<(String, std::process::Child)> = vec![];
@@ -281,23 +494,22 @@ fn run_jobs(list: Vec<Job>, opts: &SweepOptions) -> Vec<String> {
         while running.len() < opts.jobs.max(1) {
             let Some(j) = pending.next() else { break };
             let mut cmd = Command::new(&exe);
-            cmd.arg("run")
-                .arg(&j.scene)
+            cmd.arg("sweep")
+                .arg(sweep)
                 .arg("--out")
-                .arg(&j.out)
+                .arg(&plan.out)
+                .arg("--cache")
+                .arg(&plan.cache)
                 .arg("--quiet")
                 .arg("--threads")
-                .arg(opts.threads.to_string());
-            if j.out.join("checkpoint.bin").exists() && j.out.join("thermo.csv").exists() {
-                cmd.arg("--resume");
-            } else if let Some(f) = &j.from {
-                cmd.arg("--from").arg(f);
-            }
+                .arg(opts.threads.to_string())
+                .arg("--run-task")
+                .arg(j.id());
             if !opts.quiet {
                 eprintln!("sweep: start {}", j.label);
             }
             match cmd.stderr(std::process::Stdio::piped()).spawn() {
-                Ok(c) => running.push((j.label, c)),
+                Ok(c) => running.push((j.label.clone(), c)),
                 Err(e) => failures.push(format!("{}: cannot start: {e}", j.label)),
             }
         }
@@ -400,108 +612,88 @@ pub fn write_table(out: &Path, sw: &Sweep, results: &[LiftResult]) -> std::io::R
 
 /// Run (or continue) a sweep.
 pub fn run_sweep(path: &Path, opts: &SweepOptions) -> Result<Vec<LiftResult>, String> {
-    let sw = load_sweep(path)?;
-    let base_path = path.parent().unwrap_or(Path::new(".")).join(&sw.base);
-    let (base, _, _) =
-        load::load(&base_path).map_err(|e| format!("{:?}", miette::Report::new(e)))?;
+    let plan = Plan::load(path, &opts.out, opts.cache.as_deref())?;
     std::fs::create_dir_all(&opts.out).map_err(|e| e.to_string())?;
-    let cache = opts
-        .cache
-        .clone()
-        .unwrap_or_else(|| opts.out.parent().unwrap_or(Path::new(".")).join("cache"));
-    let all = cases(&sw, &base);
-    // 1. developed states, cached by scene hash
-    let mut pairs: Vec<(f64, u64)> = all.iter().map(|c| (c.theta, c.seed)).collect();
-    pairs.dedup();
-    pairs.sort_by(|a, b| a.partial_cmp(b).unwrap_or(std::cmp::Ordering::Equal));
-    pairs.dedup();
-    let dev_dir = |theta: f64, seed: u64| {
-        let s = dev_scene(&sw, &base, theta, seed);
-        (cache.join(format!("dev_{}", hash_of(&s))), s)
-    };
     if opts.plan {
-        for &(th, seed) in &pairs {
-            println!("develop {}", dev_dir(th, seed).0.display());
+        for t in &plan.flows {
+            println!("develop {}", t.dir.display());
         }
-        for c in &all {
-            println!(
-                "case {}",
-                opts.out.join(format!("case_{}", c.tag())).display()
-            );
+        for t in &plan.runs {
+            println!("case {}", t.dir.display());
         }
+        let [f, r, c] = plan.particle_steps();
+        println!(
+            "particle-steps {:.2e} (flows {f:.2e}, references {r:.2e}, cases {c:.2e}): {:.0} core-hours at {:.1e} particle-steps/s per core",
+            f + r + c,
+            (f + r + c) / PLAN_RATE / 3600.0,
+            PLAN_RATE
+        );
         return Ok(vec![]);
     }
+    // 1. developed states, cached by scene hash
     let mut jobs = vec![];
-    for &(th, seed) in &pairs {
-        let (dir, s) = dev_dir(th, seed);
-        if let Some(j) = prepare(&s, &dir, None, format!("develop θ={th}° seed {seed}"))? {
-            jobs.push(j);
-        }
+    for t in &plan.flows {
+        jobs.extend(prepare(t)?);
     }
-    let mut failures = run_jobs(jobs, opts);
+    let mut failures = run_jobs(path, &plan, jobs, opts);
     if !failures.is_empty() {
         return Err(failures.join("\n"));
     }
     // 2. reference runs and cases, all from the developed states
     let mut jobs = vec![];
-    let mut y0s: Vec<f64> = all.iter().map(|c| c.y0).collect();
-    y0s.sort_by(f64::total_cmp);
-    y0s.dedup();
-    for &(th, seed) in &pairs {
-        let (dev, _) = dev_dir(th, seed);
-        for &y0 in &y0s {
-            let s = ref_scene(&sw, &base, th, seed, y0);
-            let dir = opts.out.join(format!("ref_th{th}_s{seed}_y{y0}"));
-            if let Some(j) = prepare(
-                &s,
-                &dir,
-                Some(dev.clone()),
-                format!("reference θ={th}° seed {seed} y0={y0}"),
-            )? {
-                jobs.push(j);
-            }
-        }
+    for t in plan.refs.iter().chain(&plan.runs) {
+        jobs.extend(prepare(t)?);
     }
-    for c in &all {
-        let (dev, _) = dev_dir(c.theta, c.seed);
-        let s = case_scene(&sw, &base, c);
-        let dir = opts.out.join(format!("case_{}", c.tag()));
-        if let Some(j) = prepare(&s, &dir, Some(dev), format!("case {}", c.tag()))? {
-            jobs.push(j);
-        }
-    }
-    failures.extend(run_jobs(jobs, opts));
+    failures.extend(run_jobs(path, &plan, jobs, opts));
     // 3. evaluate the finished cases
+    let (results, _missing) = collect(&plan, &mut failures)?;
+    if failures.is_empty() {
+        Ok(results)
+    } else {
+        Err(failures.join("\n"))
+    }
+}
+
+/// Evaluate the finished cases of a sweep: `lift_<case>.json`, `sweep.csv` and the figures.
+/// Returns the results and the cases without a result (not finished, or their evaluation
+/// failed, which is added to `failures`).
+pub fn collect(
+    plan: &Plan,
+    failures: &mut Vec<String>,
+) -> Result<(Vec<LiftResult>, Vec<String>), String> {
+    let sw = &plan.sweep;
     let sigma = sw.vdv_sigma.unwrap_or(std::f64::consts::PI / 6.0);
     let mut results = vec![];
-    for c in &all {
-        let dir = opts.out.join(format!("case_{}", c.tag()));
-        let refdir = opts
-            .out
-            .join(format!("ref_th{}_s{}_y{}", c.theta, c.seed, c.y0));
-        if !finished(&dir, &case_scene(&sw, &base, c)) {
+    let mut missing = vec![];
+    for (c, t) in plan.cases.iter().zip(&plan.runs) {
+        let refdir = &plan.refs[t.group].dir;
+        if !finished(&t.dir, &t.scene) {
+            missing.push(format!("{} {} (not finished)", t.id(), t.dir.display()));
             continue;
         }
-        match evaluate(&dir, Some(&refdir), sigma) {
+        match evaluate(&t.dir, Some(refdir), sigma) {
             Ok(r) => {
                 let _ = write_atomic(
-                    &opts.out.join(format!("lift_{}.json", c.tag())),
+                    &plan.out.join(format!("lift_{}.json", c.tag())),
                     serde_json::to_string_pretty(&r)
                         .unwrap_or_default()
                         .as_bytes(),
                 );
                 results.push(r);
             }
-            Err(e) => failures.push(format!("evaluating {}: {e}", c.tag())),
+            Err(e) => {
+                missing.push(format!(
+                    "{} {} (evaluation failed)",
+                    t.id(),
+                    t.dir.display()
+                ));
+                failures.push(format!("evaluating {}: {e}", c.tag()));
+            }
         }
     }
-    write_table(&opts.out, &sw, &results).map_err(|e| e.to_string())?;
-    if let Err(e) = crate::app::plot::plot_sweep(&opts.out, &results) {
+    write_table(&plan.out, sw, &results).map_err(|e| e.to_string())?;
+    if let Err(e) = crate::app::plot::plot_sweep(&plan.out, &results) {
         failures.push(format!("plotting: {e}"));
     }
-    if failures.is_empty() {
-        Ok(results)
-    } else {
-        Err(failures.join("\n"))
-    }
+    Ok((results, missing))
 }
