@@ -471,3 +471,81 @@ fn a_slurm_sweep_survives_cancel_requeue_and_kill_and_equals_the_local_sweep() {
     assert_eq!(std::fs::read_to_string(&ledger).unwrap(), before);
     drop(c);
 }
+
+/// A case longer than its real time limit: SLURM's early warning (`--signal=B:USR1@45` with
+/// `--time 00:02:00`) makes it checkpoint and requeue itself, as many times as it takes, and it
+/// finishes. Minutes of wall time, so opt-in:
+/// `cargo test --release --test slurm_cluster -- --ignored`.
+#[test]
+#[ignore = "minutes: a real time limit; run with -- --ignored"]
+fn a_case_longer_than_its_time_limit_requeues_itself_and_finishes() {
+    let _one = ONE_CLUSTER.lock().unwrap_or_else(|e| e.into_inner());
+    let c = Cluster::start("limit");
+    let t = c.dir.join("work");
+    std::fs::create_dir_all(&t).unwrap();
+    // one case of 15 s of flow: ~2e9 particle-steps, several minutes on one core
+    let sweep = t.join("long.ron");
+    std::fs::write(
+        &sweep,
+        format!(
+            "Sweep(name: \"long\", base: \"{}\", d_over_dp: [1.0], y0: [0.035], develop: 0.12, \
+             equilibrate: 0.02, measure: 15.0, reference_measure: 0.05, probe_every: 200)",
+            root().join("scenes/tests/slurm_base.ron").display()
+        ),
+    )
+    .unwrap();
+    let out = t.join("out");
+    let o = c
+        .granlift()
+        .arg("sweep")
+        .arg(&sweep)
+        .args([
+            "--slurm",
+            "--threads",
+            "1",
+            "--time",
+            "00:02:00",
+            "--signal-lead",
+            "45",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", text(&o));
+    let t0 = Instant::now();
+    while !c.queue().is_empty() {
+        assert!(
+            t0.elapsed() < Duration::from_secs(1500),
+            "the sweep did not end; queue {:?}\n{}",
+            c.queue(),
+            c.logs()
+        );
+        // release each requeued task at once instead of after SLURM's ~120 s
+        for (job, id, state) in c.queue() {
+            if state == "PENDING" && job.contains('_') {
+                let show = c.run("scontrol", &["show", "job", &id]);
+                if show.contains("Reason=BeginTime") {
+                    c.run(
+                        "scontrol",
+                        &["update", &format!("JobId={id}"), "StartTime=now"],
+                    );
+                }
+            }
+        }
+        std::thread::sleep(Duration::from_secs(1));
+    }
+    let log = log_of(&out, 1, "case:0");
+    assert!(log.contains("requeue 1 of at most"), "{log}");
+    let o = c
+        .granlift()
+        .arg("sweep")
+        .arg(&out)
+        .arg("--status")
+        .output()
+        .unwrap();
+    let s = String::from_utf8_lossy(&o.stdout);
+    assert!(s.contains("total 3: 3 done"), "{s}\n{log}");
+    assert!(out.join("sweep.csv").exists());
+    drop(c);
+}

@@ -840,6 +840,15 @@ impl Runner<'_> {
                         self.opts.out.join("checkpoint.bin").display().to_string(),
                     ));
                 }
+                if let (true, false, Some(sig)) =
+                    (interrupted, self.opts.quiet, self.interrupt.received())
+                {
+                    progress.finish();
+                    eprintln!(
+                        "{}: writing a checkpoint (the same signal again exits at once)",
+                        crate::app::interrupt::name(sig)
+                    );
+                }
                 let t0 = Instant::now();
                 self.checkpoint(start.elapsed().as_secs_f64())?;
                 self.sim.timers.add("output", t0.elapsed());

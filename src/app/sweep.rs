@@ -623,7 +623,7 @@ pub fn run_sweep(path: &Path, opts: &SweepOptions) -> Result<Vec<LiftResult>, St
         }
         let [f, r, c] = plan.particle_steps();
         println!(
-            "particle-steps {:.2e} (flows {f:.2e}, references {r:.2e}, cases {c:.2e}): {:.0} core-hours at {:.1e} particle-steps/s per core",
+            "particle-steps {:.2e} (flows {f:.2e}, references {r:.2e}, cases {c:.2e}): {:.1} core-hours at {:.1e} particle-steps/s per core",
             f + r + c,
             (f + r + c) / PLAN_RATE / 3600.0,
             PLAN_RATE

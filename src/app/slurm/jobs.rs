@@ -187,3 +187,85 @@ pub fn plan_jobs(
     }
     jobs
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::queue::Queued;
+    use super::*;
+    use crate::app::sweep::Kind;
+    use std::path::Path;
+
+    fn plan() -> Plan {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        Plan::load(
+            &root.join("scenes/tests/sweep_slurm.ron"),
+            &std::env::temp_dir().join("granlift-jobs-test/out"),
+            None,
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn a_fresh_sweep_is_flow_reference_case_arrays_and_collect() {
+        let p = plan();
+        let jobs = plan_jobs(&p, &|_| false, &BTreeMap::new(), 2, 1, 1);
+        let names: Vec<&str> = jobs.iter().map(|j| j.name.as_str()).collect();
+        // 3 cases, 2 per array task, arrays of at most 1 task: two parts
+        assert_eq!(
+            names,
+            [
+                "flow-0",
+                "ref-0",
+                "cases-0-part0",
+                "cases-0-part1",
+                "collect"
+            ]
+        );
+        assert_eq!(jobs[2].tasks, [vec!["case:0".to_string(), "case:1".into()]]);
+        assert_eq!(jobs[3].tasks, [vec!["case:2".to_string()]]);
+        assert_eq!(jobs[1].after_ok, [Dep::New(0)]);
+        assert_eq!(jobs[2].after_ok, [Dep::New(0)]);
+        assert_eq!(
+            jobs[4].after_any,
+            [Dep::New(0), Dep::New(1), Dep::New(2), Dep::New(3)]
+        );
+        assert!(
+            jobs[2].estimate_s > jobs[1].estimate_s,
+            "two cases per task"
+        );
+    }
+
+    #[test]
+    fn done_and_queued_tasks_are_not_submitted_again() {
+        let p = plan();
+        let mut queued = BTreeMap::new();
+        queued.insert(
+            "case:1".to_string(),
+            InQueue {
+                state: Queued::Running,
+                slurm_state: "RUNNING".into(),
+                job: "9_1".into(),
+                own_id: "11".into(),
+                dependency: "9_1".into(),
+            },
+        );
+        let jobs = plan_jobs(&p, &|t| t.kind == Kind::Flow, &queued, 1, 1001, 1);
+        let names: Vec<&str> = jobs.iter().map(|j| j.name.as_str()).collect();
+        assert_eq!(names, ["ref-0", "cases-0", "collect"]);
+        assert!(
+            jobs[0].after_ok.is_empty(),
+            "the flow is done: no dependency"
+        );
+        assert_eq!(
+            jobs[1].tasks,
+            [vec!["case:0".to_string()], vec!["case:2".to_string()]]
+        );
+        // the collect waits for the queued array as a whole
+        assert_eq!(
+            jobs[2].after_any,
+            [Dep::New(0), Dep::New(1), Dep::Queued("9".into())]
+        );
+        // everything done: nothing at all, not even a collect
+        assert!(plan_jobs(&p, &|_| true, &BTreeMap::new(), 1, 1001, 1).is_empty());
+    }
+}
