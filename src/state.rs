@@ -143,6 +143,12 @@ pub struct State {
     pub glued: GluedSet,
     /// Storage slot of each mobile id.
     pub slot_of_id: Vec<u32>,
+    /// Periodic image counts (ix, iy, iz) of each particle, storage order: how many box
+    /// lengths the wraps at list rebuilds have taken off its x and z (iy is always 0: y is not
+    /// periodic). The unwrapped centre is x + (ix l_x, 0, iz l_z) after
+    /// [`State::image_of`]. Observed only (the dumps' image flags); no result depends on it.
+    /// Empty or short (a state built before it existed) reads as zeros.
+    pub image: Vec<[i32; 3]>,
 }
 
 impl State {
@@ -212,9 +218,39 @@ impl State {
                 x: glued.iter().map(|g| g.2).collect(),
             },
             slot_of_id: vec![],
+            image: vec![[0; 3]; n],
         };
         st.update_slots();
         st
+    }
+
+    /// Make `image` one entry per particle (new particles, e.g. an inserted intruder, and a
+    /// state without image counts start at zero).
+    pub fn ensure_image(&mut self) {
+        self.image.resize(self.n(), [0; 3]);
+    }
+
+    /// Wrap every centre into the box (x and z into [0, l)), adding the box lengths taken
+    /// off to the image counts.
+    pub fn wrap_centres(&mut self, lx: f64, lz: f64) {
+        use crate::systems::team;
+        self.ensure_image();
+        for (k, im) in self.kin.iter().zip(self.image.iter_mut()) {
+            let d = shift_of(k.x, lx, lz);
+            im[0] += d[0];
+            im[2] += d[2];
+        }
+        team::for_each_mut(team::worth(self.n_small), &mut self.kin, |_, k| {
+            k.x = wrap_point(k.x, lx, lz)
+        });
+    }
+
+    /// Image counts of slot `s` for its centre wrapped into the box: the counts of the
+    /// rebuilds' wraps plus the box lengths its current (continuous) centre lies outside.
+    pub fn image_of(&self, s: usize, lx: f64, lz: f64) -> [i32; 3] {
+        let base = self.image.get(s).copied().unwrap_or([0; 3]);
+        let d = shift_of(self.kin[s].x, lx, lz);
+        [base[0] + d[0], 0, base[2] + d[2]]
     }
 
     /// Recompute `slot_of_id` after a permutation.
@@ -265,6 +301,8 @@ impl State {
         apply(&mut self.radius, perm, &mut scratch.f);
         apply(&mut self.id, perm, &mut scratch.u32s);
         apply(&mut self.species, perm, &mut scratch.u8s);
+        self.ensure_image();
+        apply(&mut self.image, perm, &mut scratch.images);
         self.update_slots();
     }
 
@@ -314,6 +352,19 @@ pub struct PermuteScratch {
     pub f: Vec<f64>,
     pub u32s: Vec<u32>,
     pub u8s: Vec<u8>,
+    pub images: Vec<[i32; 3]>,
+}
+
+/// Box lengths (x, ·, z) that wrapping `p` into the box takes off: p = wrap(p) + (d_x l_x, 0,
+/// d_z l_z). Rounded, so exact whatever the rounding of the wrap.
+#[inline]
+pub fn shift_of(p: DVec3, lx: f64, lz: f64) -> [i32; 3] {
+    let w = wrap_point(p, lx, lz);
+    [
+        ((p.x - w.x) / lx).round() as i32,
+        0,
+        ((p.z - w.z) / lz).round() as i32,
+    ]
 }
 
 /// Wrap x and z into [0, l).
@@ -339,6 +390,39 @@ pub fn wrap_point(p: DVec3, lx: f64, lz: f64) -> DVec3 {
 mod tests {
     use super::*;
 
+    /// Wrapping counts the box lengths taken off; the unwrapped centre x + (ix l_x, 0, iz l_z)
+    /// is the continuous one, before and after the wrap, in either direction.
+    #[test]
+    fn wrapping_counts_images_and_the_unwrapped_centre_is_continuous() {
+        let (lx, lz) = (0.05, 0.02);
+        let x = DVec3::new(2.3 * lx, 0.7, -0.4 * lz);
+        let mut st = State {
+            kin: vec![Kin {
+                x,
+                ..Kin::default()
+            }],
+            n_small: 1,
+            ..State::default()
+        };
+        let unwrapped = |st: &State| {
+            let w = wrap_point(st.kin[0].x, lx, lz);
+            let i = st.image_of(0, lx, lz);
+            w + DVec3::new(i[0] as f64 * lx, 0.0, i[2] as f64 * lz)
+        };
+        assert_eq!(st.image_of(0, lx, lz), [2, 0, -1]);
+        let before = unwrapped(&st);
+        st.wrap_centres(lx, lz);
+        assert_eq!(st.image, vec![[2, 0, -1]]);
+        assert!(st.kin[0].x.x < lx && st.kin[0].x.z >= 0.0);
+        assert!((unwrapped(&st) - x).length() < 1e-15 && (before - x).length() < 1e-15);
+        // moving on past the lower x boundary: the counts go down again
+        st.kin[0].x.x -= 0.9 * lx;
+        st.kin[0].x.x -= 0.2 * lx;
+        assert_eq!(st.image_of(0, lx, lz)[0], 1);
+        st.wrap_centres(lx, lz);
+        assert_eq!(st.image[0][0], 1);
+    }
+
     /// The permutation moves every array's small particles alike and keeps the large ones,
     /// on one thread and on the team (enough particles for the parallel gather), twice in a
     /// row (the second reuses the swapped-in scratch buffers).
@@ -360,6 +444,7 @@ mod tests {
                 .collect(),
             f: (0..n).map(|k| vec3(k, 4.0)).collect(),
             t: (0..n).map(|k| vec3(k, 5.0)).collect(),
+            image: (0..n).map(|k| [k as i32, 0, -(k as i32)]).collect(),
             n_small: ns,
             ..State::default()
         };
@@ -378,6 +463,7 @@ mod tests {
                 want.kin[k] = old.kin[p];
                 want.f[k] = old.f[p];
                 want.t[k] = old.t[p];
+                want.image[k] = old.image[p];
             }
         }
         want.update_slots();

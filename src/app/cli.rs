@@ -79,13 +79,38 @@ pub enum Command {
         #[arg(long)]
         plan: bool,
     },
-    /// Write a run's state (checkpoint) as a LAMMPS data file (atom_style sphere, SI units).
+    /// Write a run's state (checkpoint) as a LAMMPS data file (atom_style sphere, SI units):
+    /// `export-lammps SCENE RUN OUT`, or the scene's initial state: `export-lammps SCENE
+    /// --initial OUT`. Ids 1-based; types 1 mobile, 2 glued, 3 intruder.
     ExportLammps {
         scene: PathBuf,
-        /// A run folder or checkpoint file.
+        /// A run folder or checkpoint file (with --initial: the data file to write).
+        #[arg(value_name = "RUN")]
         from: PathBuf,
         /// The data file to write.
+        out: Option<PathBuf>,
+        /// Export the state the scene starts from (as `run` builds it) instead of a run's.
+        #[arg(long)]
+        initial: bool,
+    },
+    /// Make a scene from a LAMMPS data file (atom_style sphere, plain or .gz, with or without
+    /// Velocities): the template's settings with the file's atoms as particles.
+    ImportLammps {
+        /// The LAMMPS data file (as `write_data` writes it).
+        data: PathBuf,
+        /// The scene whose species, contact law, time and outputs the new scene takes.
+        #[arg(long)]
+        template: PathBuf,
+        /// The scene file to write.
+        #[arg(long)]
         out: PathBuf,
+        /// Atom type to species: `TYPE=SPECIES` (mobile) or `TYPE=SPECIES:glued`; one per
+        /// atom type in the file.
+        #[arg(long = "type", value_name = "TYPE=SPECIES[:glued]")]
+        types: Vec<String>,
+        /// Replace OUT if it exists.
+        #[arg(long)]
+        force: bool,
     },
     /// Reports: `speed-error` runs the chute at several time steps, integrators and skins and
     /// writes docs/speed-vs-error.md and .svg.

@@ -5,7 +5,7 @@
 //! `main.rs` only prints it and exits.
 
 use crate::app::cli::Command;
-use crate::app::{bench, check, export, plot, run, speed_error, sweep, tile};
+use crate::app::{bench, check, export, import_lammps, plot, run, speed_error, sweep, tile};
 use crate::lift::experiment;
 use crate::output::{atomic, checkpoint};
 use crate::scene::{self, Scene};
@@ -96,11 +96,52 @@ pub fn execute(command: Command) -> Result<(), Failure> {
             println!("{}", out.join("speed-vs-error.md").display());
             Ok(())
         }
-        Command::ExportLammps { scene, from, out } => {
+        Command::ExportLammps {
+            scene,
+            from,
+            out,
+            initial,
+        } => {
             let (s, _) = load(&scene)?;
-            let text =
-                export::lammps_data(&s, &checkpoint::path_of(&from)).map_err(Failure::error)?;
-            std::fs::write(&out, text).map_err(Failure::error)
+            let (text, out) = match (initial, out) {
+                (false, Some(out)) => (
+                    export::lammps_data(&s, &checkpoint::path_of(&from)).map_err(Failure::error)?,
+                    out,
+                ),
+                (true, None) => (
+                    export::lammps_data_initial(&s).map_err(Failure::error)?,
+                    from,
+                ),
+                (false, None) => {
+                    return Err(Failure::input(
+                        "export-lammps SCENE RUN OUT: give the data file to write (or --initial OUT)",
+                    ));
+                }
+                (true, Some(_)) => {
+                    return Err(Failure::input(
+                        "export-lammps SCENE --initial OUT takes no run folder",
+                    ));
+                }
+            };
+            atomic::write_atomic(&out, text.as_bytes())
+                .map_err(|e| Failure::error(format!("writing {}: {e}", out.display())))
+        }
+        Command::ImportLammps {
+            data,
+            template,
+            out,
+            types,
+            force,
+        } => {
+            let maps = types
+                .iter()
+                .map(|t| import_lammps::parse_type_map(t))
+                .collect::<Result<Vec<_>, _>>()
+                .map_err(Failure::input)?;
+            let line = import_lammps::import(&data, &template, &out, &maps, force)
+                .map_err(Failure::input)?;
+            println!("{line}");
+            Ok(())
         }
         Command::Plot { dir } => {
             for f in plot_folder(&dir).map_err(Failure::error)? {

@@ -7,6 +7,8 @@ pub mod cli;
 pub mod commands;
 pub mod core_round_trip;
 pub mod export;
+pub mod import_lammps;
+pub mod lammps_data;
 pub mod median;
 pub mod plot;
 pub mod probes;

@@ -130,6 +130,8 @@ struct Streams {
     thermo: CsvStream,
     tether: Option<CsvStream>,
     dump: Option<CsvStream>,
+    /// `contacts.dump` (`output.contacts`).
+    contacts: Option<CsvStream>,
 }
 
 impl Streams {
@@ -141,6 +143,9 @@ impl Streams {
         }
         if let Some(t) = self.dump.as_mut() {
             m.insert("dump.lammpstrj".into(), t.sync()?);
+        }
+        if let Some(t) = self.contacts.as_mut() {
+            m.insert("contacts.dump".into(), t.sync()?);
         }
         Ok(m)
     }
@@ -299,6 +304,7 @@ impl Runner<'_> {
             streams,
             observers: serde_json::to_value(&obs).unwrap_or_default(),
             wall_s: obs.wall_before,
+            image: Vec::new(),
         };
         let bytes = checkpoint::encode(&meta, &self.sim.state, &history);
         write_atomic(&self.opts.out.join("checkpoint.bin"), &bytes)
@@ -357,6 +363,7 @@ impl Runner<'_> {
                 .as_ref()
                 .is_some_and(|f| step.is_multiple_of(f.every))
             || self.pcfg.due(step)
+            || contacts_due(&self.scene, step)
             || (settle > 0 && step == settle)
     }
 
@@ -424,6 +431,12 @@ impl Runner<'_> {
                     .map_err(io("writing the dump"))?;
             }
         }
+        if let Some(c) = self.streams.contacts.as_mut()
+            && contacts_due(&self.scene, step)
+        {
+            c.text(&crate::output::contacts::frame(&self.sim))
+                .map_err(io("writing contacts.dump"))?;
+        }
         if self.pcfg.due(step) {
             let t0 = Instant::now();
             self.ensure_slab();
@@ -480,7 +493,8 @@ impl Runner<'_> {
                 window_s: self.obs.spring_t,
             }
         });
-        let n_bed = self.scene.bed.as_ref().map(|b| b.count).unwrap_or(0);
+        // every mobile particle but the intruder (bed and explicit particles alike)
+        let n_bed = n - usize::from(sim.intruder_slot().is_some());
         let extra = self.cg_summary(hb);
         Summary {
             granlift_version: env!("CARGO_PKG_VERSION").into(),
@@ -579,6 +593,16 @@ impl Runner<'_> {
         }
         m
     }
+}
+
+/// Whether a contact frame is written at the end of `step` (its force evaluation must then
+/// be diagnostic: the frame is the evaluation's contact records).
+fn contacts_due(scene: &Scene, step: u64) -> bool {
+    scene
+        .output
+        .contacts
+        .as_ref()
+        .is_some_and(|c| step.is_multiple_of(c.every))
 }
 
 /// Height of the plate (the lowest floor), or of the lowest particle bottom without one [m].
@@ -708,10 +732,25 @@ fn fresh(scene: &Scene, opts: &RunOptions) -> Result<(Sim, Observers, Streams), 
         ),
         _ => None,
     };
+    let contacts = match &scene.output.contacts {
+        Some(c) => {
+            write_atomic(
+                &opts.out.join("contacts_columns.txt"),
+                crate::output::contacts::columns_text(&sim, c.every).as_bytes(),
+            )
+            .map_err(io("writing contacts_columns.txt"))?;
+            Some(
+                CsvStream::create_raw(&opts.out.join("contacts.dump"))
+                    .map_err(io("creating contacts.dump"))?,
+            )
+        }
+        None => None,
+    };
     let mut streams = Streams {
         thermo,
         tether,
         dump,
+        contacts,
     };
     // the initial state (step 0) as the first thermo row
     streams
@@ -766,6 +805,13 @@ fn resume(scene: &Scene, opts: &RunOptions) -> Result<(Sim, Observers, Streams),
         ),
         _ => None,
     };
+    let contacts = match &scene.output.contacts {
+        Some(_) => Some(
+            CsvStream::resume(&opts.out.join("contacts.dump"), len("contacts.dump"))
+                .map_err(io("reopening contacts.dump"))?,
+        ),
+        None => None,
+    };
     Ok((
         sim,
         obs,
@@ -773,6 +819,7 @@ fn resume(scene: &Scene, opts: &RunOptions) -> Result<(Sim, Observers, Streams),
             thermo,
             tether,
             dump,
+            contacts,
         },
     ))
 }
@@ -797,7 +844,8 @@ impl Runner<'_> {
             let next = self.sim.state.step + 1;
             let diag = next.is_multiple_of(sc.output.thermo_every)
                 || next.is_multiple_of(watch_every)
-                || self.pcfg.due(next);
+                || self.pcfg.due(next)
+                || contacts_due(&sc, next);
             // decided before the step, so that a step whose end is observed is not fused
             let interrupted = self.interrupt.load(Ordering::Relaxed)
                 || self

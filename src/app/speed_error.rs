@@ -101,6 +101,7 @@ fn checkpoint_of(sim: &mut Sim) -> Checkpoint {
             streams: Default::default(),
             observers: serde_json::Value::Null,
             wall_s: 0.0,
+            image: Vec::new(),
         },
         state: sim.state.clone(),
         history,

@@ -43,6 +43,11 @@ pub struct CheckpointMeta {
     pub observers: serde_json::Value,
     /// Wall time spent before this checkpoint [s].
     pub wall_s: f64,
+    /// The periodic image counts (ix, iz) of the mobile particles in storage order, flat
+    /// (see [`State::image`]); [`encode`] fills it from the state. Absent in checkpoints
+    /// written before it existed: they read as zeros. Observed only (the dump's image flags).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub image: Vec<i32>,
 }
 
 /// A loaded checkpoint.
@@ -88,7 +93,14 @@ fn put_v3<'a>(out: &mut Vec<u8>, v: impl IntoIterator<Item = &'a DVec3>) {
 
 /// Serialise a checkpoint.
 pub fn encode(meta: &CheckpointMeta, st: &State, history: &[(u32, u32, DVec3)]) -> Vec<u8> {
-    let json = serde_json::to_vec(meta).unwrap_or_default();
+    let mut meta = meta.clone();
+    meta.image = (0..st.n())
+        .flat_map(|s| {
+            let i = st.image.get(s).copied().unwrap_or([0; 3]);
+            [i[0], i[2]]
+        })
+        .collect();
+    let json = serde_json::to_vec(&meta).unwrap_or_default();
     let mut out = Vec::with_capacity(json.len() + st.n() * 160 + history.len() * 32 + 64);
     out.extend_from_slice(MAGIC);
     out.extend_from_slice(&VERSION.to_le_bytes());
@@ -235,6 +247,11 @@ pub fn decode(
             x: gx,
         },
         slot_of_id: vec![],
+        image: if meta.image.len() == 2 * n {
+            meta.image.chunks(2).map(|c| [c[0], 0, c[1]]).collect()
+        } else {
+            vec![[0; 3]; n]
+        },
     };
     state.update_slots();
     Ok(Checkpoint {

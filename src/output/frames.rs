@@ -1,14 +1,18 @@
 //! Particle frames for the tools users have:
 //!
 //! - VTK for ParaView: one `frames/frame_<step>.vtu` (UnstructuredGrid of vertex cells, ASCII)
-//!   per frame with point data `id`, `type` (1 bed, 2 glued, 3 intruder, 4 other), `radius` [m],
+//!   per frame with point data `id` (1-based, [`crate::output::tags`]), `type` (1 bed, 2 glued, 3 intruder, 4 other), `radius` [m],
 //!   `velocity` [m/s], `omega` [rad/s], `force` [N], plus `frames.pvd`, the time series that
 //!   ParaView opens (Glyph filter, scale by `radius`, sphere source of radius 1).
 //! - A LAMMPS-style text dump `dump.lammpstrj` that OVITO opens:
 //!   `ITEM: TIMESTEP`, `ITEM: NUMBER OF ATOMS`, `ITEM: BOX BOUNDS pp ff pp`,
-//!   `ITEM: ATOMS id type x y z vx vy vz radius`.
+//!   `ITEM: ATOMS id type x y z ix iy iz vx vy vz fx fy fz omegax omegay omegaz radius`
+//!   (ids 1-based; ix iy iz the periodic image counts, so that OVITO's *Unwrap trajectories*
+//!   and LAMMPS' `read_dump ... box no replace yes` recover the unwrapped centres
+//!   x + ix l_x, z + iz l_z; force [N] is the total force of the last evaluation).
 //!
-//! Glued spheres and the intruder are included. Positions are wrapped into the periodic box.
+//! Glued spheres (zero velocity, force and image) and the intruder are included. Positions are
+//! wrapped into the periodic box.
 //! Both are read from the World (after `Sim::sync_world`), as an output system should.
 
 use crate::sim::Sim;
@@ -19,17 +23,22 @@ use std::path::Path;
 
 /// One particle of a frame.
 struct Row {
-    id: u32,
+    /// 1-based tag.
+    id: u64,
     ty: u8,
     r: f64,
     x: DVec3,
     v: DVec3,
     w: DVec3,
     f: DVec3,
+    image: [i32; 3],
 }
 
 fn rows(sim: &Sim) -> Vec<Row> {
     let w = &sim.world;
+    let tags = crate::output::tags::Tags::of(&sim.state);
+    let (lx, lz) = (sim.model.lx, sim.model.lz);
+    let st = &sim.state;
     let mut out: Vec<Row> = Vec::new();
     for (id, x, v, om, f, r, bed, intr) in w
         .query::<(
@@ -44,8 +53,10 @@ fn rows(sim: &Sim) -> Vec<Row> {
         )>()
         .iter()
     {
+        let slot = st.slot_of_id[id.0 as usize] as usize;
         out.push(Row {
-            id: id.0,
+            id: tags.tag(id.0),
+            image: st.image_of(slot, lx, lz),
             ty: type_code(bed.is_some(), false, intr.is_some()),
             r: r.0,
             x: x.0,
@@ -59,7 +70,8 @@ fn rows(sim: &Sim) -> Vec<Row> {
         .iter()
     {
         out.push(Row {
-            id: id.0,
+            id: tags.tag(id.0),
+            image: [0; 3],
             ty: 2,
             r: r.0,
             x: x.0,
@@ -180,11 +192,26 @@ pub fn append_dump(out: &mut impl Write, sim: &Sim) -> std::io::Result<()> {
         "ITEM: BOX BOUNDS pp ff pp\n0 {:e}\n{:e} {:e}\n0 {:e}\n",
         sim.model.lx, ylo, yhi, sim.model.lz
     );
-    s += "ITEM: ATOMS id type x y z vx vy vz radius\n";
+    s += "ITEM: ATOMS id type x y z ix iy iz vx vy vz fx fy fz omegax omegay omegaz radius\n";
     for r in &rows {
+        let [ix, iy, iz] = r.image;
         s += &format!(
-            "{} {} {:e} {:e} {:e} {:e} {:e} {:e} {:e}\n",
-            r.id, r.ty, r.x.x, r.x.y, r.x.z, r.v.x, r.v.y, r.v.z, r.r
+            "{} {} {:e} {:e} {:e} {ix} {iy} {iz} {:e} {:e} {:e} {:e} {:e} {:e} {:e} {:e} {:e} {:e}\n",
+            r.id,
+            r.ty,
+            r.x.x,
+            r.x.y,
+            r.x.z,
+            r.v.x,
+            r.v.y,
+            r.v.z,
+            r.f.x,
+            r.f.y,
+            r.f.z,
+            r.w.x,
+            r.w.y,
+            r.w.z,
+            r.r
         );
     }
     out.write_all(s.as_bytes())

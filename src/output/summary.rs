@@ -8,7 +8,7 @@ use std::collections::BTreeMap;
 pub struct Summary {
     pub granlift_version: String,
     pub scene: String,
-    /// Mobile bed particles (the intruder and explicit particles counted apart).
+    /// Mobile particles other than the intruder (the bed's and explicit ones alike).
     pub particles: usize,
     /// All mobile particles (bed + explicit + intruder).
     pub mobile_particles: usize,

@@ -403,6 +403,10 @@ pub struct Output {
     /// Particle frames for ParaView / OVITO.
     #[serde(default)]
     pub frames: Option<Frames>,
+    /// The contact network as a LAMMPS `dump local` (`contacts.dump`); not written into
+    /// `scene.ron` when absent, so that scenes without it keep their hash.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub contacts: Option<Contacts>,
 }
 
 impl Default for Output {
@@ -413,6 +417,7 @@ impl Default for Output {
             profiles: SlabProfiles::default(),
             checkpoint_wall_s: default_checkpoint_wall_s(),
             frames: None,
+            contacts: None,
         }
     }
 }
@@ -469,6 +474,14 @@ pub struct Frames {
     /// Write a LAMMPS-style text dump (`dump.lammpstrj`) for OVITO.
     #[serde(default = "yes")]
     pub dump: bool,
+}
+
+/// The contact network output (see [`crate::output::contacts`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Contacts {
+    /// Every this many steps.
+    pub every: u64,
 }
 
 fn yes() -> bool {

@@ -385,6 +385,15 @@ fn check_basic(scene: &Scene, c: &mut Checker) {
             None,
         );
     }
+    if let Some(k) = &o.contacts
+        && k.every == 0
+    {
+        c.err(
+            &["output", "contacts", "every"],
+            "a cadence must be at least 1 step",
+            None,
+        );
+    }
     if !(o.checkpoint_wall_s > 0.0) {
         c.err(
             &["output", "checkpoint_wall_s"],

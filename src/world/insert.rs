@@ -84,6 +84,8 @@ pub fn insert_intruder(
     // the new particle: small ones go before the large ones
     let large = State::is_large(model, species);
     let at = if large { st.n() } else { st.n_small };
+    st.ensure_image();
+    st.image.insert(at, [0; 3]);
     st.id.insert(at, id);
     st.species.insert(at, species as u8);
     st.radius.insert(at, r_i);

@@ -17,15 +17,21 @@ while i < len(lines) and lines[i].strip():
     assert all(lo < hi for lo, hi in bounds), bounds
     i += 4
     cols = lines[i].split()[2:]
-    assert cols == ["id", "type", "x", "y", "z", "vx", "vy", "vz", "radius"], cols
+    want = ["id", "type", "x", "y", "z", "ix", "iy", "iz", "vx", "vy", "vz",
+            "fx", "fy", "fz", "omegax", "omegay", "omegaz", "radius"]
+    assert cols == want, cols
+    c = {name: k for k, name in enumerate(cols)}
     i += 1
     atoms = [lines[i + k].split() for k in range(n)]
     i += n
-    assert all(len(a) == 9 for a in atoms)
+    assert all(len(a) == len(want) for a in atoms)
+    assert sorted(int(a[c["id"]]) for a in atoms) == list(range(1, n + 1)), "ids are 1..n"
     for a in atoms:
-        x, z = float(a[2]), float(a[4])
+        x, z = float(a[c["x"]]), float(a[c["z"]])
         assert bounds[0][0] <= x <= bounds[0][1] and bounds[2][0] <= z <= bounds[2][1], a
-        assert float(a[8]) > 0
+        assert float(a[c["radius"]]) > 0
+        assert int(a[c["iy"]]) == 0, "y is not periodic"
+        int(a[c["ix"]]), int(a[c["iz"]])
     frames.append((step, n))
 assert frames and all(n == expect_n for _, n in frames), frames
 steps = [s for s, _ in frames]

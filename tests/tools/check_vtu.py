@@ -22,7 +22,7 @@ ids = [int(i) for i in m.point_data["id"]]
 types_of = [int(t) for t in m.point_data["type"]]
 assert len(set(ids)) == expect_n, "ids are unique"
 mobile = sorted(i for i, t in zip(ids, types_of) if t != 2)
-assert mobile == list(range(len(mobile))), "mobile ids are 0..n_mobile-1"
-assert all(i >= 2**30 for i, t in zip(ids, types_of) if t == 2), "glued ids from 2^30"
+assert mobile == list(range(1, len(mobile) + 1)), "mobile ids are 1..n_mobile (LAMMPS tags)"
+assert sorted(ids) == list(range(1, expect_n + 1)), "glued ids follow the mobile ones"
 assert m.cells[0].type == "vertex" and len(m.cells[0].data) == expect_n
 print(f"OK {frame}: {expect_n} points, types {sorted(types)}, {len(sets)} frames")

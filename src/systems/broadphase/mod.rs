@@ -17,7 +17,7 @@ pub mod pair_list;
 
 use crate::scene::resolve::Model;
 use crate::scene::schema::Rebuild;
-use crate::state::{Centre, PermuteScratch, State, wrap_point};
+use crate::state::{Centre, PermuteScratch, State};
 use crate::systems::team::{self, SharedMut};
 use cell_grid::CellGrid;
 use glam::DVec3;
@@ -401,10 +401,7 @@ impl Lists {
         if by_slot {
             self.ss.swap_rows(&mut self.prev);
         }
-        let (lx, lz) = (model.lx, model.lz);
-        team::for_each_mut(team::worth(ns), &mut st.kin, |_, k| {
-            k.x = wrap_point(k.x, lx, lz)
-        });
+        st.wrap_centres(model.lx, model.lz);
         self.build_from_current(st, model);
         if by_slot {
             let ss = &mut self.ss;
@@ -428,9 +425,7 @@ impl Lists {
         model: &Model,
         history: &[(u32, u32, DVec3)],
     ) {
-        for k in st.kin.iter_mut() {
-            k.x = wrap_point(k.x, model.lx, model.lz);
-        }
+        st.wrap_centres(model.lx, model.lz);
         self.build_from_current(st, model);
         self.stash.clear();
         if self.history {
