@@ -163,6 +163,7 @@ pub fn dev_scene(sw: &Sweep, base: &Scene, theta: f64, seed: u64) -> Scene {
     s.intruder = None;
     s.probes = Probes::default();
     s.output.frames = None;
+    s.output.contacts = None;
     s.output.profiles.start = Some(0.5 * sw.develop);
     s
 }
