@@ -106,13 +106,19 @@ impl ProbeSet {
             && step >= start
             && step.is_multiple_of(every)
         {
-            let probe = self.point.get_or_insert_with(|| match &scene.intruder {
-                Some(i) => PointProbe::new(&[i.diameter], d_p, i.y0, 1),
-                None => PointProbe::new(&p.reference_diameters, d_p, p.y.unwrap_or(0.1), 4),
+            let probe = self.point.get_or_insert_with(|| {
+                match &scene.intruder {
+                    Some(i) => PointProbe::new(&[i.diameter], d_p, i.y0, 1),
+                    None => PointProbe::new(&p.reference_diameters, d_p, p.y.unwrap_or(0.1), 4),
+                }
+                .with(&p.w_scan, p.reading)
             });
-            let at = sim
-                .intruder_slot()
-                .map(|s| wrap_point(sim.state.kin[s].x, sim.model.lx, sim.model.lz));
+            let at = sim.intruder_slot().map(|s| {
+                (
+                    wrap_point(sim.state.kin[s].x, sim.model.lx, sim.model.lz),
+                    sim.state.id[s],
+                )
+            });
             probe.sample(&frame, t, at);
         }
         if let (Some((every, start)), Some(ws)) = (cfg.wstudy, scene.probes.w_study.as_ref())
@@ -138,35 +144,7 @@ impl ProbeSet {
     /// Write `probe.csv`, `probe_histogram.csv` and `w_study.csv` (atomically).
     pub fn write(&self, dir: &Path, scene: &Scene, hist_bin: f64) -> std::io::Result<()> {
         if let Some(p) = &self.point {
-            let mut s = format!(
-                "# granlift {} point probe, scene {}\n",
-                env!("CARGO_PKG_VERSION"),
-                scene.name
-            );
-            s += "# P with CG radius w_P = (d_I + d_p)/2, T with w_T = r_I + d_p (paper Sec. 2.2);\n";
-            s += if scene.intruder.is_some() {
-                "# centred on the intruder each sample\n"
-            } else {
-                "# reference run: mean over a 4 x 4 grid of centres at height y per sample\n"
-            };
-            s += "# columns: t_s, d_i_m, x_m, y_m, z_m, p_pa, temperature_j, syy_pa, phi\n";
-            s += "t_s,d_i_m,x_m,y_m,z_m,p_pa,temperature_j,syy_pa,phi\n";
-            for ch in &p.channels {
-                for k in 0..ch.t.len() {
-                    s += &format!(
-                        "{:.10e},{:e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e}\n",
-                        ch.t[k],
-                        ch.d_i,
-                        ch.centre[k][0],
-                        ch.centre[k][1],
-                        ch.centre[k][2],
-                        ch.p[k],
-                        ch.temperature[k],
-                        ch.syy[k],
-                        ch.phi[k]
-                    );
-                }
-            }
+            let s = p.csv(&scene.name, scene.intruder.is_some());
             write_atomic(&dir.join("probe.csv"), s.as_bytes())?;
             let mut h = format!(
                 "# granlift {} histogram of the point-probe pressure (Fig. 11), bin {hist_bin} Pa\n",

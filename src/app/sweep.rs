@@ -186,6 +186,8 @@ pub fn ref_scene(sw: &Sweep, base: &Scene, theta: f64, seed: u64, y0: f64) -> Sc
         y: Some(y0),
         start: Some(sw.develop),
         histogram_bin_pa: 50.0,
+        w_scan: crate::probe::point::W_SCAN.to_vec(),
+        reading: Default::default(),
     });
     // Fig. 3: σ_yy and T against the CG radius at y0 (radii that fit the box)
     let half = 0.5 * base.domain.lx.min(base.domain.lz);
@@ -227,6 +229,8 @@ pub fn case_scene(sw: &Sweep, base: &Scene, c: &Case) -> Scene {
         y: None,
         start: Some(t0),
         histogram_bin_pa: 50.0,
+        w_scan: crate::probe::point::W_SCAN.to_vec(),
+        reading: Default::default(),
     });
     s
 }

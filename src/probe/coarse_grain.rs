@@ -128,13 +128,46 @@ pub struct CgFrame {
     /// Largest particle radius and branch length, for the height windows [m].
     pub rmax: f64,
     pub lmax: f64,
+    /// Optional tags, parallel to `particles`: the particle id ([`NO_ID`] for glued spheres).
+    /// Empty when the frame carries no ids (then no particle can be a probe's focus).
+    pub particle_id: Vec<u32>,
+    /// Optional tags, parallel to `contacts`: the ids of the two particles ([`NO_ID`] for a
+    /// glued sphere or a wall). Empty, or as long as `contacts`.
+    pub contact_ids: Vec<[u32; 2]>,
 }
+
+/// The id tag of a glued sphere or a wall: never a probe's focus.
+pub const NO_ID: u32 = u32::MAX;
 
 impl CgFrame {
     /// Sort particles and contacts by height (call after filling them).
+    /// The tags, when present, are permuted with their entries; the sorts are stable, so
+    /// the order (and every CG sum) is the same with or without tags.
     pub fn prepare(&mut self) {
-        self.particles.sort_by(|a, b| a.x.y.total_cmp(&b.x.y));
-        self.contacts.sort_by(|a, b| a.a.y.total_cmp(&b.a.y));
+        if self.particle_id.len() == self.particles.len() && !self.particle_id.is_empty() {
+            let mut v: Vec<(CgParticle, u32)> = self
+                .particles
+                .drain(..)
+                .zip(self.particle_id.drain(..))
+                .collect();
+            v.sort_by(|a, b| a.0.x.y.total_cmp(&b.0.x.y));
+            (self.particles, self.particle_id) = v.into_iter().unzip();
+        } else {
+            self.particle_id.clear();
+            self.particles.sort_by(|a, b| a.x.y.total_cmp(&b.x.y));
+        }
+        if self.contact_ids.len() == self.contacts.len() && !self.contact_ids.is_empty() {
+            let mut v: Vec<(CgContact, [u32; 2])> = self
+                .contacts
+                .drain(..)
+                .zip(self.contact_ids.drain(..))
+                .collect();
+            v.sort_by(|a, b| a.0.a.y.total_cmp(&b.0.a.y));
+            (self.contacts, self.contact_ids) = v.into_iter().unzip();
+        } else {
+            self.contact_ids.clear();
+            self.contacts.sort_by(|a, b| a.a.y.total_cmp(&b.a.y));
+        }
         self.rmax = self.particles.iter().map(|p| p.radius).fold(0.0, f64::max);
         self.lmax = self
             .contacts
@@ -144,7 +177,7 @@ impl CgFrame {
     }
 
     #[inline]
-    fn image(&self, p: DVec3, c: DVec3) -> DVec3 {
+    pub(crate) fn image(&self, p: DVec3, c: DVec3) -> DVec3 {
         let mut d = p - c;
         d.x -= self.lx * (d.x / self.lx).round();
         d.z -= self.lz * (d.z / self.lz).round();
@@ -152,7 +185,12 @@ impl CgFrame {
     }
 
     /// Range of sorted entries whose key lies in [lo, hi].
-    fn window<T>(v: &[T], key: impl Fn(&T) -> f64, lo: f64, hi: f64) -> std::ops::Range<usize> {
+    pub(crate) fn window<T>(
+        v: &[T],
+        key: impl Fn(&T) -> f64,
+        lo: f64,
+        hi: f64,
+    ) -> std::ops::Range<usize> {
         let a = v.partition_point(|e| key(e) < lo);
         let b = v.partition_point(|e| key(e) <= hi);
         a..b.max(a)

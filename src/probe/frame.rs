@@ -1,11 +1,13 @@
 //! Building a coarse-graining frame from the running simulation: particles wrapped into the
 //! box, glued spheres (static, no kinetic part), the intruder (contacts count, kinetic part
 //! does not: the paper's T is over bed particles), and the contact records of the last
-//! diagnostic force evaluation.
+//! diagnostic force evaluation. Every particle and contact carries its ids, so that a probe
+//! can tell the contacts of its focus particle (an intruder) from the others.
 
-use super::coarse_grain::{CgContact, CgFrame, CgParticle};
+use super::coarse_grain::{CgContact, CgFrame, CgParticle, NO_ID};
 use crate::sim::Sim;
 use crate::state::wrap_point;
+use crate::systems::contact::forces::PartnerKind;
 use glam::DVec3;
 
 /// The frame of the current step (the last force evaluation must have been diagnostic).
@@ -28,6 +30,7 @@ pub fn frame_of(sim: &Sim) -> CgFrame {
             v: st.kin[a].v,
             kinetic: Some(st.id[a]) != intruder,
         });
+        f.particle_id.push(st.id[a]);
     }
     for g in 0..st.glued.len() {
         f.particles.push(CgParticle {
@@ -37,6 +40,7 @@ pub fn frame_of(sim: &Sim) -> CgFrame {
             v: DVec3::ZERO,
             kinetic: false,
         });
+        f.particle_id.push(NO_ID);
     }
     for r in sim.forces.records() {
         f.contacts.push(CgContact {
@@ -44,6 +48,11 @@ pub fn frame_of(sim: &Sim) -> CgFrame {
             r: r.r,
             f: r.f,
         });
+        let b = match r.kind {
+            PartnerKind::Mobile => st.id[r.b as usize],
+            _ => NO_ID,
+        };
+        f.contact_ids.push([st.id[r.a as usize], b]);
     }
     f.prepare();
     f

@@ -5,4 +5,5 @@ pub mod cg_profiles;
 pub mod coarse_grain;
 pub mod frame;
 pub mod point;
+pub mod readings;
 pub mod slab;

@@ -3,9 +3,18 @@
 //! every k steps. In an intruder-free reference run the same probe (for each listed d_I) sits
 //! at height y0 on an n × n grid of x–z positions per sample (the reference flow is uniform in
 //! x and z), so that ΔP = P1 − P0 and ΔT = T1 − T0 compare like with like.
+//!
+//! Beside Eq. (10) as written (`p_pa`) every sample records the parts of the pressure that
+//! make the other readings (`readings.rs`: intruder contacts in or out, kinetic part with or
+//! without the intruder, sphere or bed-part volume) at each CG radius w = s d̄ of the scan
+//! `w_scan`, and T of the bed with and without the focus at w_T. In an intruder run the focus
+//! is the intruder; in a reference run the parts are the mean over the bed particles nearest
+//! to the grid points, each centred on its particle and taking the intruder's role (the
+//! like-for-like P0 of a probe centred on a particle).
 
 use super::cg_profiles::plane_grid;
 use super::coarse_grain::CgFrame;
+use super::readings::{Reading, Split, nearest_bed_particle, split};
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
@@ -28,6 +37,12 @@ pub struct Channel {
     pub temperature: Vec<f64>,
     pub syy: Vec<f64>,
     pub phi: Vec<f64>,
+    /// Per sample, the parts of P at each w = s w_P of the scan (focus-centred).
+    #[serde(default)]
+    pub scan: Vec<Vec<Split>>,
+    /// Per sample, the parts at w_T (for T of the bed with and without the focus).
+    #[serde(default)]
+    pub split_t: Vec<Split>,
 }
 
 impl Channel {
@@ -54,7 +69,16 @@ pub struct PointProbe {
     /// Centres per sample in a reference run (n × n); 1 in an intruder run.
     pub centres: usize,
     pub y: f64,
+    /// The CG radii of the scan as multiples s of w_P = d̄.
+    #[serde(default)]
+    pub w_scan: Vec<f64>,
+    /// The reading behind `p_pa` and `temperature_j` (Eq. 10 as written by default).
+    #[serde(default)]
+    pub reading: Reading,
 }
+
+/// The default w scan: w/d̄ from 0.9 to 1.3.
+pub const W_SCAN: [f64; 7] = [0.9, 0.95, 1.0, 1.05, 1.1, 1.2, 1.3];
 
 impl PointProbe {
     pub fn new(diameters: &[f64], d_p: f64, y: f64, centres: usize) -> Self {
@@ -74,14 +98,34 @@ impl PointProbe {
             channels,
             centres,
             y,
+            w_scan: W_SCAN.to_vec(),
+            reading: Reading::EQ10,
         }
     }
 
-    /// Sample at `at` (the intruder centre) or, if `None`, on the reference grid at height y.
-    pub fn sample(&mut self, frame: &CgFrame, t: f64, at: Option<DVec3>) {
+    /// The same probe with a w scan and a reading.
+    pub fn with(mut self, w_scan: &[f64], reading: Reading) -> Self {
+        self.w_scan = w_scan.to_vec();
+        self.reading = reading;
+        self
+    }
+
+    /// Sample at `at` (the intruder centre and id) or, if `None`, on the reference grid at
+    /// height y.
+    pub fn sample(&mut self, frame: &CgFrame, t: f64, at: Option<(DVec3, u32)>) {
         let pts: Vec<DVec3> = match at {
-            Some(c) => vec![c],
+            Some((c, _)) => vec![c],
             None => plane_grid(self.centres, frame.lx, frame.lz, self.y).collect(),
+        };
+        // the focus-centred points: the intruder, or the bed particle nearest to each grid
+        // point (within 2 largest radii; a dense bed always has one)
+        let foci: Vec<(DVec3, u32)> = match at {
+            Some(a) => vec![a],
+            None => pts
+                .iter()
+                .filter_map(|c| nearest_bed_particle(frame, *c, 4.0 * frame.rmax))
+                .map(|(id, x)| (x, id))
+                .collect(),
         };
         for ch in &mut self.channels {
             let (mut p, mut tt, mut syy, mut phi) = (0.0, 0.0, 0.0, 0.0);
@@ -94,14 +138,125 @@ impl PointProbe {
                 tt += vt.temperature;
             }
             let n = pts.len() as f64;
+            let parts = |w: f64| -> Split {
+                let v: Vec<Split> = foci.iter().map(|&(c, id)| split(frame, c, w, id)).collect();
+                if v.is_empty() {
+                    Split {
+                        pc_bed: f64::NAN,
+                        ..Default::default()
+                    }
+                } else {
+                    Split::mean(&v)
+                }
+            };
+            let scan: Vec<Split> = self.w_scan.iter().map(|s| parts(s * ch.w_p)).collect();
+            let st = parts(ch.w_t);
+            let (mut p, mut tt) = (p / n, tt / n);
+            // an intruder run under another reading than Eq. (10) as written
+            if at.is_some() && self.reading != Reading::EQ10 {
+                let (c, id) = foci[0];
+                p = split(frame, c, ch.w_p, id).pressure(self.reading);
+                tt = st.temperature(self.reading.kinetic);
+            }
             ch.t.push(t);
             let c0 = pts[0];
             ch.centre.push([c0.x, c0.y, c0.z]);
-            ch.p.push(p / n);
-            ch.temperature.push(tt / n);
+            ch.p.push(p);
+            ch.temperature.push(tt);
             ch.syy.push(syy / n);
             ch.phi.push(phi / n);
+            ch.scan.push(scan);
+            ch.split_t.push(st);
         }
+    }
+
+    /// The text of `probe.csv`: the `#` header (parameters, column meanings) and the rows.
+    pub fn csv(&self, scene: &str, intruder_run: bool) -> String {
+        let mut s = format!(
+            "# granlift {} point probe, scene {scene}\n",
+            env!("CARGO_PKG_VERSION")
+        );
+        s += "# P with CG radius w_P = (d_I + d_p)/2, T with w_T = r_I + d_p (paper Sec. 2.2);\n";
+        s += if intruder_run {
+            "# centred on the intruder each sample\n"
+        } else {
+            "# reference run: mean over a 4 x 4 grid of centres at height y per sample\n"
+        };
+        s += &format!(
+            "# p_pa, temperature_j: reading {} (contacts/kinetic/volume, docs/delta-p.md); syy_pa, phi: Eq. (10) as written, sphere volume\n",
+            self.reading.label()
+        );
+        s += "# the parts of the readings (docs/delta-p.md), each over the CG sphere volume V_w = 4/3 pi w^3 at w = s w_P for s in the scan:\n";
+        s += "#   ws<s>_pc_bed_pa: contacts not touching the focus; ws<s>_pc_in_pa, ws<s>_pc_out_pa: the focus's contacts, branch inside the focus / on the partner's side of the undeformed contact point;\n";
+        s += "#   ws<s>_pk_bed_pa, ws<s>_pk_all_pa: kinetic pressure of the bed particles without / with the focus (u' about each set's mean); ws<s>_phi_focus: V(focus in sphere)/V_w;\n";
+        s += "#   P(reading) = (pc_bed [+ pc_in + pc_out: all | + pc_out: bedside] + pk_bed|pk_all) / (1 | 1 - phi_focus: bedpart)\n";
+        s += "#   t_bed_j, t_all_j: Eq. (11) at w_T over the bed particles without / with the focus\n";
+        s += if intruder_run {
+            "# focus: the intruder\n"
+        } else {
+            "# focus: in each sample the bed particle nearest to each grid point, the sphere centred on it (parts averaged over the grid)\n"
+        };
+        let tags: Vec<String> = self.w_scan.iter().map(|s| format!("ws{s:.2}")).collect();
+        let mut cols = String::from("t_s,d_i_m,x_m,y_m,z_m,p_pa,temperature_j,syy_pa,phi");
+        for t in &tags {
+            for part in [
+                "pc_bed_pa",
+                "pc_in_pa",
+                "pc_out_pa",
+                "pk_bed_pa",
+                "pk_all_pa",
+                "phi_focus",
+            ] {
+                cols += &format!(",{t}_{part}");
+            }
+        }
+        cols += ",t_bed_j,t_all_j";
+        s += &format!("# columns: {}\n", cols.replace(',', ", "));
+        s += &cols;
+        s += "\n";
+        for ch in &self.channels {
+            for k in 0..ch.t.len() {
+                s += &format!(
+                    "{:.10e},{:e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e}",
+                    ch.t[k],
+                    ch.d_i,
+                    ch.centre[k][0],
+                    ch.centre[k][1],
+                    ch.centre[k][2],
+                    ch.p[k],
+                    ch.temperature[k],
+                    ch.syy[k],
+                    ch.phi[k]
+                );
+                for j in 0..self.w_scan.len() {
+                    let x = ch
+                        .scan
+                        .get(k)
+                        .and_then(|v| v.get(j))
+                        .copied()
+                        .unwrap_or(Split {
+                            pc_bed: f64::NAN,
+                            pc_in: f64::NAN,
+                            pc_out: f64::NAN,
+                            pk_bed: f64::NAN,
+                            pk_all: f64::NAN,
+                            phi_focus: f64::NAN,
+                            ..Default::default()
+                        });
+                    s += &format!(
+                        ",{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e}",
+                        x.pc_bed, x.pc_in, x.pc_out, x.pk_bed, x.pk_all, x.phi_focus
+                    );
+                }
+                let t = ch.split_t.get(k).copied().unwrap_or(Split {
+                    t_bed: f64::NAN,
+                    t_all: f64::NAN,
+                    ..Default::default()
+                });
+                s += &format!(",{:.9e},{:.9e}\n", t.t_bed, t.t_all);
+            }
+        }
+        s
     }
 }
 

@@ -538,6 +538,18 @@ pub struct PointProbe {
     /// Histogram bin width for P [Pa].
     #[serde(default = "default_hist_bin")]
     pub histogram_bin_pa: f64,
+    /// CG radii of the pressure scan as multiples of w_P = d̄ (every reading's parts are
+    /// written for each; `docs/delta-p.md`).
+    #[serde(default = "default_w_scan")]
+    pub w_scan: Vec<f64>,
+    /// The reading of Eq. (10) behind the probe's `p_pa` and `temperature_j` in an intruder
+    /// run (default: Eq. 10 as written, all contacts, bed kinetic part, sphere volume).
+    #[serde(default)]
+    pub reading: crate::probe::readings::Reading,
+}
+
+fn default_w_scan() -> Vec<f64> {
+    crate::probe::point::W_SCAN.to_vec()
 }
 
 fn default_point_every() -> u64 {

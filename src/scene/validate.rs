@@ -541,6 +541,17 @@ fn check_fit(scene: &Scene, c: &mut Checker) {
         };
         for d in diams {
             check_w(c, &["probes", "point"], 0.5 * d + dp);
+            for s in &p.w_scan {
+                if !(s.is_finite() && *s > 0.0) {
+                    c.err(
+                        &["probes", "point", "w_scan"],
+                        format!("a w scan factor of {s} is not a positive number"),
+                        Some("use factors of w_P = (d_I + d_p)/2 such as 0.9 ... 1.3".into()),
+                    );
+                } else {
+                    check_w(c, &["probes", "point", "w_scan"], s * 0.5 * (d + dp));
+                }
+            }
         }
     }
     if let Some(s) = &scene.probes.w_study {
