@@ -62,6 +62,12 @@ pub struct LiftResult {
     pub vdv_b93: Option<f64>,
     pub vdv_sigma: f64,
     pub archimedes: Option<f64>,
+    /// ΔP/P0 and ΔT/T0 under every reading of Eq. (10), P0 three ways (`delta_p.rs`), or why
+    /// they are not available.
+    #[serde(default)]
+    pub delta_p: Option<super::delta_p::DeltaPReport>,
+    #[serde(default)]
+    pub delta_p_unavailable: Option<String>,
 }
 
 /// A CSV with `#` comments: the column names and the rows.
@@ -271,6 +277,12 @@ pub fn evaluate(dir: &Path, reference: Option<&Path>, sigma: f64) -> Result<Lift
             r.dp_over_p0 = Some((r.p1_pa - p0) / p0);
             r.dt_over_t0 = Some((r.t1_j - t0v) / t0v);
         }
+        let whole = [f64::NEG_INFINITY, f64::INFINITY];
+        let hydro = r.p0_hydrostatic_pa;
+        match super::delta_p::evaluate(dir, refdir, intr.diameter, [t0, t1], whole, hydro) {
+            Ok(d) => r.delta_p = Some(d),
+            Err(e) => r.delta_p_unavailable = Some(e),
+        }
         if let (Some(dp), Some(dt)) = (r.dp_over_p0, r.dt_over_t0) {
             let x = exponent(dt, dp);
             r.eq33 = Some(eq33(x, rho_ratio));
@@ -319,6 +331,16 @@ pub fn evaluate(dir: &Path, reference: Option<&Path>, sigma: f64) -> Result<Lift
 
 /// The report `granlift lift` prints.
 pub fn report(r: &LiftResult) -> String {
+    let mut s = report_main(r);
+    match (&r.delta_p, &r.delta_p_unavailable) {
+        (Some(d), _) => s += &super::delta_p::report(d),
+        (None, Some(e)) => s += &format!("readings of Eq. (10): not available ({e})\n"),
+        (None, None) => {}
+    }
+    s
+}
+
+fn report_main(r: &LiftResult) -> String {
     let o = |v: Option<f64>| v.map(|x| format!("{x:.4}")).unwrap_or_else(|| "-".into());
     format!(
         "intruder d_I/d_p = {}, rho_I/rho_p = {}, theta = {} deg, y0 = {} m\n\

@@ -2,6 +2,7 @@
 //! volume, the statistics of the tether force, and the sweep over intruder sizes, densities,
 //! angles and heights.
 
+pub mod delta_p;
 pub mod experiment;
 pub mod models;
 pub mod stats;
