@@ -283,3 +283,101 @@ pub fn histogram(values: &[f64], width: f64) -> (Vec<f64>, Vec<u64>, f64) {
         .unwrap_or(0);
     (edges, counts, lo + (kmax as f64 + 0.5) * width)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::probe::coarse_grain::{CgContact, CgParticle};
+    use crate::probe::readings::{Contacts, Kinetic, Volume};
+
+    /// A 5 × 5 × 5 cubic lattice of slightly overlapping spheres (radius 0.0505, spacing 0.1)
+    /// with contact forces along every lattice bond and deterministic velocities; ids 0..125.
+    fn lattice() -> (CgFrame, DVec3, u32) {
+        let mut f = CgFrame {
+            lx: 2.0,
+            lz: 2.0,
+            ..Default::default()
+        };
+        let x0 = DVec3::new(0.8, 0.3, 0.8);
+        let idx = |i: usize, j: usize, k: usize| (i * 25 + j * 5 + k) as u32;
+        for i in 0..5 {
+            for j in 0..5 {
+                for k in 0..5 {
+                    let id = idx(i, j, k);
+                    let x = x0 + 0.1 * DVec3::new(i as f64, j as f64, k as f64);
+                    let v = DVec3::new((id % 7) as f64 * 0.1, (id % 3) as f64 * 0.05, 0.0);
+                    f.particles.push(CgParticle {
+                        x,
+                        radius: 0.0505,
+                        mass: 1.0,
+                        v,
+                        kinetic: true,
+                    });
+                    f.particle_id.push(id);
+                    for (di, dj, dk) in [(1, 0, 0), (0, 1, 0), (0, 0, 1)] {
+                        let (i2, j2, k2) = (i + di, j + dj, k + dk);
+                        if i2 < 5 && j2 < 5 && k2 < 5 {
+                            let xb = x0 + 0.1 * DVec3::new(i2 as f64, j2 as f64, k2 as f64);
+                            let r = x - xb;
+                            // compressive: f on a along r, 1 + (id mod 5) N
+                            f.contacts.push(CgContact {
+                                a: x,
+                                r,
+                                f: (1.0 + (id % 5) as f64) * r.normalize(),
+                            });
+                            f.contact_ids.push([id, idx(i2, j2, k2)]);
+                        }
+                    }
+                }
+            }
+        }
+        f.prepare();
+        // the lattice's middle particle
+        (f, x0 + DVec3::splat(0.2), idx(2, 2, 2))
+    }
+
+    #[test]
+    fn the_intruder_path_and_the_reference_path_agree_on_a_bed_particle() {
+        let (frame, x, id) = lattice();
+        let d_p = 0.1;
+        // the reference path: a 1 × 1 grid at height x.y puts its point at (l/2, y, l/2),
+        // here not on the particle: shift the frame's box so that it is
+        let mut frame = frame;
+        frame.lx = 2.0 * x.x;
+        frame.lz = 2.0 * x.z;
+        let mut reference = PointProbe::new(&[d_p], d_p, x.y, 1);
+        reference.sample(&frame, 0.0, None);
+        // the intruder path, centred on the same particle as if it were the intruder
+        let mut intruder = PointProbe::new(&[d_p], d_p, x.y, 1);
+        intruder.sample(&frame, 0.0, Some((x, id)));
+        let (a, b) = (&reference.channels[0], &intruder.channels[0]);
+        assert_eq!(a.scan, b.scan, "the same parts at every w of the scan");
+        assert_eq!(a.split_t, b.split_t);
+        assert_eq!(a.p, b.p, "Eq. (10) at the same point");
+        // the parts add up to Eq. (10) as written (rounding of a few hundred terms); at a
+        // bed particle Eq. (10)'s kinetic part counts that particle: kinetic `All`
+        let j = W_SCAN.iter().position(|s| *s == 1.0).unwrap();
+        let p = b.scan[0][j].pressure(Reading {
+            kinetic: Kinetic::All,
+            ..Reading::EQ10
+        });
+        assert!((p - b.p[0]).abs() < 1e-12 * b.p[0], "{p} {}", b.p[0]);
+        // the centre particle's contacts lie wholly inside at w = d_p
+        assert!(b.scan[0][j].pc_in > 0.0 && b.scan[0][j].pc_out > 0.0);
+        // another reading in an intruder run changes p_pa to that reading
+        let other = Reading {
+            contacts: Contacts::BedSide,
+            kinetic: Kinetic::All,
+            volume: Volume::BedPart,
+        };
+        let mut o = PointProbe::new(&[d_p], d_p, x.y, 1).with(&W_SCAN, other);
+        o.sample(&frame, 0.0, Some((x, id)));
+        assert_eq!(o.channels[0].p[0], b.scan[0][j].pressure(other));
+        assert_eq!(o.channels[0].temperature[0], b.split_t[0].t_all);
+        // and the CSV carries every part, named by its scan factor
+        let text = intruder.csv("lattice", true);
+        let head = text.lines().find(|l| !l.starts_with('#')).unwrap();
+        assert_eq!(head.split(',').count(), 9 + 6 * W_SCAN.len() + 2);
+        assert!(head.contains("ws1.00_pc_in_pa") && head.contains("t_all_j"));
+    }
+}
