@@ -246,7 +246,7 @@ pub fn case_scene(sw: &Sweep, base: &Scene, c: &Case) -> Scene {
 /// Whether a run folder holds a finished run of `scene` (its `summary.json` records all
 /// steps). No summary: not finished; a malformed one is an error (file, line, column), not
 /// a reason to run the case again.
-fn finished(dir: &Path, scene: &Scene) -> Result<bool, String> {
+pub fn finished(dir: &Path, scene: &Scene) -> Result<bool, String> {
     let path = dir.join("summary.json");
     let Some(v) = crate::output::reader::read_json_if_present::<serde_json::Value>(&path)? else {
         return Ok(false);

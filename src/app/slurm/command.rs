@@ -81,7 +81,7 @@ pub fn execute(
     }
     if args.collect {
         let mut failures = vec![];
-        let (results, missing) = crate::app::sweep::collect(&plan, threads.unwrap_or(1).max(1), &mut failures).map_err(error)?;
+        let (results, missing) = crate::app::sweep::collect(&plan, threads, &mut failures).map_err(error)?;
         let mut text = format!(
             "# granlift sweep {}: the {} of {} cases without a result when the collect ran (task, folder, why)\n",
             plan.sweep.name,
@@ -150,7 +150,7 @@ pub fn execute(
         if r.already_done == total {
             println!("all {total} tasks are done; collecting here");
             let mut failures = vec![];
-            crate::app::sweep::collect(&plan, threads.unwrap_or(1).max(1), &mut failures).map_err(error)?;
+            crate::app::sweep::collect(&plan, threads, &mut failures).map_err(error)?;
             println!("{}", plan.out.join("sweep.csv").display());
         } else {
             println!(
