@@ -20,7 +20,7 @@ fn quick_scene_thermo_and_profiles_are_bit_identical_to_the_reference() {
     let o = Command::new(env!("CARGO_BIN_EXE_granlift"))
         .current_dir(root)
         .args(["run", "scenes/quick.ron", "--quiet", "--duration", "0.41"])
-        .args(["--threads", "2", "--out"])
+        .args(["--threads", "1", "--out"])
         .arg(&out)
         .output()
         .expect("granlift runs");

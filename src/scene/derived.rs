@@ -2,9 +2,13 @@
 //! dt/t_c, particle counts, an estimate of the settled height, memory and wall time.
 //! Used by the validation pass and by `granlift check`.
 
-use super::resolve::{DampingKind, LawSpec, Model, NormalKind, SpeciesProps, resolve};
+use super::resolve::{LawSpec, Model, NormalKind, SpeciesProps, resolve};
 use super::schema::Scene;
+use crate::systems::contact::kernel::pair_force;
 use crate::systems::contact::params::PairParams;
+use crate::systems::contact::traits::Law;
+use crate::systems::contact::with_law;
+use glam::DVec3;
 
 /// Reference impact speed for contact durations reported by `check` and used by the dt
 /// validation [m/s]. For Hertz t_c ∝ v^(−1/5): at 5 m/s contacts are 28 % shorter.
@@ -21,24 +25,38 @@ pub struct Collision {
     pub delta_max: f64,
 }
 
-fn normal_force(law: &LawSpec, p: &PairParams, delta: f64, ddelta: f64) -> f64 {
-    let s = (delta.max(0.0) * p.inv_4rstar).sqrt();
-    let el = match law.normal {
-        NormalKind::Hertz => p.kn * s * delta,
-        NormalKind::Hooke => p.kn * delta,
-    };
-    let c = match law.damping {
-        DampingKind::Eq8 => p.cn * s.sqrt(),
-        DampingKind::Linear => p.cn,
-        DampingKind::None => 0.0,
-    };
-    (el + c * ddelta).max(p.fn_min)
+/// Normal force F_n [N] of the law `L` at overlap δ = `delta` [m] and overlap rate
+/// dδ/dt = `ddelta` [m/s] in a head-on collision, from the law's own kernel
+/// ([`pair_force`]): r along x with |r| = 1, so n = x exactly and u_n = −dδ/dt, no rotation
+/// and no tangential motion. No force for δ ≤ 0 (an RK4 stage may probe just past the
+/// separation): the kernel is called at δ = 0 there.
+fn normal_force<L: Law>(p: &PairParams, delta: f64, ddelta: f64) -> f64 {
+    let mut hist = DVec3::ZERO;
+    let dv = DVec3::new(-ddelta, 0.0, 0.0);
+    let o = pair_force::<L>(
+        p,
+        DVec3::X,
+        1.0,
+        delta.max(0.0),
+        dv,
+        DVec3::ZERO,
+        DVec3::ZERO,
+        &mut hist,
+        0.0,
+    );
+    o.fn_
 }
 
 /// Integrate m* δ'' = −F_n(δ, δ') from δ = 0, δ' = v0 (RK4, about 160,000 steps per
-/// contact) until δ returns to zero. The reference values in
+/// contact) until δ returns to zero, with the normal force of the scene's own kernel
+/// (`law`, dispatched by [`with_law!`]). The reference values in
 /// `../shared/reference/contact_reference.json` are reproduced to ~2e-8 in e.
 pub fn binary_collision(law: &LawSpec, p: &PairParams, mstar: f64, v0: f64) -> Collision {
+    with_law!(*law, L => binary_collision_of::<L>(law, p, mstar, v0))
+}
+
+/// [`binary_collision`] for the law `L` (`law` gives its time scale).
+fn binary_collision_of<L: Law>(law: &LawSpec, p: &PairParams, mstar: f64, v0: f64) -> Collision {
     let tau = match law.normal {
         NormalKind::Hertz => {
             let k = p.kn * p.inv_4rstar.sqrt();
@@ -47,7 +65,7 @@ pub fn binary_collision(law: &LawSpec, p: &PairParams, mstar: f64, v0: f64) -> C
         NormalKind::Hooke => (mstar / p.kn).sqrt(),
     };
     let h = tau / 50000.0;
-    let acc = |d: f64, dd: f64| -normal_force(law, p, d, dd) / mstar;
+    let acc = |d: f64, dd: f64| -normal_force::<L>(p, d, dd) / mstar;
     let (mut d, mut dd, mut t, mut dmax) = (0.0f64, v0, 0.0f64, 0.0f64);
     for _ in 0..10_000_000 {
         let (k1d, k1v) = (dd, acc(d, dd));
@@ -290,7 +308,7 @@ pub fn derive(scene: &Scene) -> Derived {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::resolve::{LawSpec, TangentialKind};
+    use crate::scene::resolve::{DampingKind, LawSpec, RollingKind, TangentialKind};
 
     #[test]
     fn table1_bed_bed_collision_matches_reference() {
@@ -302,6 +320,7 @@ mod tests {
             damping: DampingKind::Eq8,
             tangential: TangentialKind::None,
             sync: false,
+            rolling: RollingKind::None,
         };
         let m = 2500.0 * std::f64::consts::PI * 0.005f64.powi(3) / 6.0;
         let mstar = m / 2.0;

@@ -6,6 +6,7 @@
 
 use super::schema::*;
 use crate::systems::contact::params::PairParams;
+pub use crate::systems::contact::rolling::RollingKind;
 use glam::DVec3;
 use std::f64::consts::PI;
 
@@ -71,6 +72,8 @@ pub struct LawSpec {
     pub damping: DampingKind,
     pub tangential: TangentialKind,
     pub sync: bool,
+    /// Rolling resistance ([`RollingKind::None`] without).
+    pub rolling: RollingKind,
 }
 
 /// A flat wall y = `y`; particles live above it if `up`.
@@ -202,6 +205,11 @@ pub fn pair_params(c: &Contact, rstar: f64, mstar: f64) -> PairParams {
         } else {
             f64::NEG_INFINITY
         },
+        roll: c
+            .rolling
+            .as_ref()
+            .map(|r| r.mix(rstar, mstar))
+            .unwrap_or_default(),
     }
 }
 
@@ -227,6 +235,7 @@ pub fn law_spec(c: &Contact, integrator: Integrator) -> LawSpec {
         damping,
         tangential,
         sync: integrator == Integrator::Synchronized,
+        rolling: c.rolling.as_ref().map(|r| r.kind()).unwrap_or_default(),
     }
 }
 

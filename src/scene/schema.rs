@@ -5,6 +5,7 @@
 //! of allowed names. Defaults are filled in by serde and written out in full to the run's
 //! `scene.ron`, so the file in a run folder is always the complete scene as run.
 
+pub use crate::systems::contact::rolling::RollingModel;
 use serde::{Deserialize, Serialize};
 
 /// A complete simulation scene.
@@ -110,6 +111,9 @@ pub struct Contact {
     pub damping: DampingModel,
     /// Tangential force (friction).
     pub tangential: TangentialModel,
+    /// Rolling resistance (a torque against relative rolling); none unless given.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rolling: Option<RollingModel>,
     /// If true the total normal force is clipped at zero, so it never turns attractive at the
     /// end of a contact (LIGGGHTS `limitForce`). Default false, as LIGGGHTS.
     #[serde(default)]

@@ -217,6 +217,28 @@ fn check_basic(scene: &Scene, c: &mut Checker) {
         }
         TangentialModel::Frictionless => {}
     }
+    if let Some(r) = &scene.contact.rolling {
+        // the model's own checks (`systems/contact/rolling_*.rs`), then the combinations the
+        // engine compiles rolling resistance for (`systems::contact::with_law!`)
+        r.validate(&mut c.issues);
+        if scene.contact.tangential == TangentialModel::Frictionless {
+            c.err(
+                &["contact", "rolling"],
+                "rolling resistance needs friction: a tangential model with history",
+                Some(
+                    "use `tangential: Eq9History(..)` or `LinearHistory(..)`, or remove `rolling`"
+                        .into(),
+                ),
+            );
+        }
+        if scene.time.integrator == Integrator::Synchronized {
+            c.err(
+                &["contact", "rolling"],
+                "rolling resistance is available with the common velocity-Verlet step only",
+                Some("remove `integrator: Synchronized` or `rolling`".into()),
+            );
+        }
+    }
     if let Some(b) = &scene.bed {
         c.species_exists(scene, &["bed", "species"], &b.species);
         if b.count == 0 {

@@ -21,6 +21,7 @@
 //! together with u_t; the forces act along the full-step normal n.
 
 use super::params::PairParams;
+use super::rolling::Rolling;
 use super::traits::{Damping, Law, Normal, Tangential};
 use glam::DVec3;
 
@@ -31,6 +32,9 @@ pub struct PairOut {
     pub f: DVec3,
     /// n × F_t [N]; torque on i is −R_i c, on j −R_j c.
     pub c: DVec3,
+    /// Rolling-resistance torque on i, R* n × F_r [N m] (on j: −tr); zero, and never to be
+    /// added, for a law without rolling resistance.
+    pub tr: DVec3,
     /// Total normal force F_n [N] (for diagnostics).
     pub fn_: f64,
 }
@@ -49,7 +53,8 @@ pub fn rotate_into_plane(xi: DVec3, n: DVec3) -> DVec3 {
 /// The contact force between i and j.
 ///
 /// `r` = x_i − x_j, `dist` = |r| (> 0), `delta` = R_i + R_j − dist (> 0), `dv` = v_i − v_j,
-/// `rw` = R_i ω_i + R_j ω_j, `hist` the pair's ξ (ignored by laws without history).
+/// `rw` = R_i ω_i + R_j ω_j, `dw` = ω_i − ω_j (read only by laws with rolling resistance),
+/// `hist` the pair's ξ (ignored by laws without history).
 ///
 /// Written without data-dependent branches (selects only) so that the batched caller
 /// vectorises it over contacts; every lane performs the same IEEE operations as a scalar
@@ -63,6 +68,7 @@ pub fn pair_force<L: Law>(
     delta: f64,
     dv: DVec3,
     rw: DVec3,
+    dw: DVec3,
     hist: &mut DVec3,
     dt: f64,
 ) -> PairOut {
@@ -111,7 +117,17 @@ pub fn pair_force<L: Law>(
         f += ft;
         c = n.cross(ft);
     }
-    PairOut { f, c, fn_ }
+    let mut tr = DVec3::ZERO;
+    if <L::R as Rolling>::ON {
+        // v_r = R* (ω_i − ω_j) × n; τ_i = R* n × F_r (`super::rolling`)
+        let vr = dw.cross(n) * p.roll.rstar;
+        // the registered rolling models keep no history (the lists hold none for them yet:
+        // `rolling_sds.rs`), so the model sees a zero one each step
+        let mut rhist = DVec3::ZERO;
+        let fr = <L::R as Rolling>::force(&p.roll, n, fn_.abs(), vr, &mut rhist, dt);
+        tr = n.cross(fr) * p.roll.rstar;
+    }
+    PairOut { f, c, tr, fn_ }
 }
 
 #[cfg(test)]
@@ -132,6 +148,7 @@ mod tests {
             ct: 11.505 * (8.18e-5f64).sqrt(),
             mu: 0.5,
             fn_min: f64::NEG_INFINITY,
+            roll: Default::default(),
         }
     }
 
@@ -141,7 +158,17 @@ mod tests {
         let delta = 1e-5;
         let mut h = DVec3::ZERO;
         let r = DVec3::new(0.005 - delta, 0.0, 0.0);
-        let o = pair_force::<Eq89>(&p, r, r.x, delta, DVec3::ZERO, DVec3::ZERO, &mut h, 1e-5);
+        let o = pair_force::<Eq89>(
+            &p,
+            r,
+            r.x,
+            delta,
+            DVec3::ZERO,
+            DVec3::ZERO,
+            DVec3::ZERO,
+            &mut h,
+            1e-5,
+        );
         let expect = 6.41e4 * (delta / 0.005f64).sqrt() * delta;
         assert!((o.f.x - expect).abs() < 1e-15 * expect.max(1.0));
         assert_eq!(o.f.y, 0.0);
@@ -154,7 +181,17 @@ mod tests {
         let delta = 1e-5;
         let mut h = DVec3::new(0.0, 1e-3, 0.0); // a large stored displacement
         let r = DVec3::new(0.005 - delta, 0.0, 0.0);
-        let o = pair_force::<Eq89>(&p, r, r.x, delta, DVec3::ZERO, DVec3::ZERO, &mut h, 1e-5);
+        let o = pair_force::<Eq89>(
+            &p,
+            r,
+            r.x,
+            delta,
+            DVec3::ZERO,
+            DVec3::ZERO,
+            DVec3::ZERO,
+            &mut h,
+            1e-5,
+        );
         let ft = (o.f - DVec3::X * o.fn_).length();
         assert!((ft - 0.5 * o.fn_).abs() < 1e-12 * o.fn_);
         // stored history reproduces the capped force with zero slip velocity

@@ -22,4 +22,19 @@ pub struct PairParams {
     pub mu: f64,
     /// Lower bound of the total normal force: 0 with `limit_force`, −∞ otherwise [N].
     pub fn_min: f64,
+    /// Rolling resistance (all zero without it).
+    pub roll: RollingParams,
+}
+
+/// Per pair-type constants of the rolling-resistance model ([`super::rolling`]).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct RollingParams {
+    /// Effective radius R* [m] (R_a against a wall): v_r = R* (ω_i − ω_j) × n, τ = R* n × F_r.
+    pub rstar: f64,
+    /// Rolling friction coefficient μ_r: |F_r| ≤ μ_r |F_n|.
+    pub mu_r: f64,
+    /// Rolling spring k_r [N/m] (spring-dashpot models).
+    pub k_r: f64,
+    /// Rolling dashpot γ_r [kg/s] (spring-dashpot models).
+    pub gamma_r: f64,
 }

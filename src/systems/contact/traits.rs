@@ -1,7 +1,8 @@
-//! The three contact slots. Each model is a zero-sized type implementing one trait, so the
+//! The contact slots (normal, damping, tangential here; rolling in [`super::rolling`]). Each model is a zero-sized type implementing one trait, so the
 //! force loop is monomorphised per scene and the models cost nothing at run time.
 
 use super::params::PairParams;
+use super::rolling::{NoRolling, Rolling};
 
 /// Elastic normal force.
 pub trait Normal: Copy + Send + Sync + 'static {
@@ -34,19 +35,22 @@ pub trait Law: Copy + Send + Sync + 'static {
     type N: Normal;
     type D: Damping;
     type T: Tangential;
+    type R: Rolling;
     /// Synchronized (half-step) contact kinematics.
     const SYNC: bool;
     const NEEDS_S: bool = Self::N::NEEDS_S || Self::D::NEEDS_S || Self::T::NEEDS_S;
     const NEEDS_SQRT_S: bool = Self::D::NEEDS_S || Self::T::NEEDS_S;
 }
 
-/// The law made of `N`, `D`, `T` with the synchronized step if `S`.
+/// The law made of `N`, `D`, `T` (and rolling resistance `R`, none by default) with the
+/// synchronized step if `S`.
 #[derive(Debug, Clone, Copy)]
-pub struct LawOf<N, D, T, const S: bool>(std::marker::PhantomData<(N, D, T)>);
+pub struct LawOf<N, D, T, const S: bool, R = NoRolling>(std::marker::PhantomData<(N, D, T, R)>);
 
-impl<N: Normal, D: Damping, T: Tangential, const S: bool> Law for LawOf<N, D, T, S> {
+impl<N: Normal, D: Damping, T: Tangential, const S: bool, R: Rolling> Law for LawOf<N, D, T, S, R> {
     type N = N;
     type D = D;
     type T = T;
+    type R = R;
     const SYNC: bool = S;
 }

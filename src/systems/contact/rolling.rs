@@ -1,0 +1,150 @@
+//! The rolling-resistance slot (`contact.rolling` in a scene, off unless given): a torque
+//! that opposes the relative rolling of two touching spheres, as LAMMPS' `pair_style
+//! granular ... rolling` (`gran_sub_mod_rolling.cpp`) and LIGGGHTS' `rolling_friction`.
+//!
+//! Kinematics (LAMMPS, after Wang et al., Particuology 23, 49 (2015), Eq. 31): with
+//! n = (x_i − x_j)/|x_i − x_j| and the effective radius R* (R* = R_a against a wall), the
+//! relative rolling velocity is v_r = R* (ω_i − ω_j) × n [m/s] (it lies in the tangent plane).
+//! A model gives a rolling "force" F_r [N] from v_r, |F_n| and its history; the torques are
+//! τ_i = R* n × F_r and τ_j = −τ_i [N m] (no force on the centres).
+//!
+//! Each model is one file holding its scene schema (the fields of its variant below), its
+//! validation, its mixing into [`RollingParams`] and its kernel; it is registered by one line
+//! in the `register!` list at the end of this file, which generates the scene enum
+//! [`RollingModel`], the kind [`RollingKind`] and their dispatch.
+
+use super::params::RollingParams;
+use crate::scene::validate::Issue;
+use glam::DVec3;
+
+/// A rolling-resistance kernel (a zero-sized type, so the force loop is monomorphised).
+pub trait Rolling: Copy + Send + Sync + 'static {
+    /// Whether the law has a rolling torque at all (false: none is computed or added).
+    const ON: bool;
+    /// The rolling force F_r [N] from the pair's parameters, the normal n, |F_n| [N] (the
+    /// total normal force), the rolling velocity v_r [m/s] and dt [s]; `hist` is the model's
+    /// history (the accumulated rolling displacement [m]; untouched by a model without one).
+    fn force(
+        p: &RollingParams,
+        n: DVec3,
+        fn_abs: f64,
+        vr: DVec3,
+        hist: &mut DVec3,
+        dt: f64,
+    ) -> DVec3;
+}
+
+/// No rolling resistance (the default): no torque, nothing computed.
+#[derive(Debug, Clone, Copy)]
+pub struct NoRolling;
+
+impl Rolling for NoRolling {
+    const ON: bool = false;
+    #[inline(always)]
+    fn force(_: &RollingParams, _: DVec3, _: f64, _: DVec3, _: &mut DVec3, _: f64) -> DVec3 {
+        DVec3::ZERO
+    }
+}
+
+/// What a model's file provides for the scene: validation and mixing.
+pub trait RollingSubModel {
+    /// Its kernel.
+    type Kernel: Rolling;
+    /// Push an error per bad field (paths below `contact.rolling`).
+    fn validate(&self, issues: &mut Vec<Issue>);
+    /// The parameters of a pair of effective radius `rstar` [m] and mass `mstar` [kg].
+    fn mix(&self, rstar: f64, mstar: f64) -> RollingParams;
+}
+
+/// An error at `contact.rolling.<field>`.
+pub fn field_error(field: &str, message: String, help: Option<String>) -> Issue {
+    Issue {
+        severity: crate::scene::validate::Severity::Error,
+        path: vec!["contact".into(), "rolling".into(), field.into()],
+        message,
+        help,
+    }
+}
+
+/// `v` must be finite and ≥ 0 (an error at `contact.rolling.<field>` otherwise).
+pub fn check_non_negative(issues: &mut Vec<Issue>, field: &str, v: f64, what: &str) {
+    if !(v.is_finite() && v >= 0.0) {
+        issues.push(field_error(
+            field,
+            format!("{what} must be a finite number ≥ 0, found {v}"),
+            None,
+        ));
+    }
+}
+
+/// Generates, from one line per model (`Variant { fields } => file::Model,`, the model's
+/// struct in `systems/contact/file.rs`, with the same fields), the scene
+/// enum [`RollingModel`] (variant `Variant(field: value, ..)` in RON), [`RollingKind`], the
+/// validation, the mixing and the kernel dispatch [`dispatch_rolling!`].
+macro_rules! register {
+    ($($(#[$doc:meta])* $v:ident { $($f:ident),* } => $file:ident :: $m:ident,)*) => {
+        /// The rolling-resistance model of a scene (`contact.rolling`; none if absent).
+        #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+        #[serde(deny_unknown_fields)]
+        pub enum RollingModel {
+            $($(#[$doc])* $v { $($f: f64),* },)*
+        }
+
+        /// Which rolling kernel a law uses.
+        #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+        pub enum RollingKind {
+            #[default]
+            None,
+            $($v,)*
+        }
+
+        impl RollingModel {
+            /// The model's kind.
+            pub fn kind(&self) -> RollingKind {
+                match self {
+                    $(RollingModel::$v { .. } => RollingKind::$v,)*
+                }
+            }
+            /// The model's errors, if any.
+            pub fn validate(&self, issues: &mut Vec<Issue>) {
+                match *self {
+                    $(RollingModel::$v { $($f),* } => {
+                        RollingSubModel::validate(&$crate::systems::contact::$file::$m { $($f),* }, issues)
+                    })*
+                }
+            }
+            /// The parameters of a pair of effective radius `rstar` and mass `mstar`.
+            pub fn mix(&self, rstar: f64, mstar: f64) -> RollingParams {
+                match *self {
+                    $(RollingModel::$v { $($f),* } => {
+                        RollingSubModel::mix(&$crate::systems::contact::$file::$m { $($f),* }, rstar, mstar)
+                    })*
+                }
+            }
+        }
+
+        /// `dispatch_rolling!(kind, R => expr)`: `expr` with the type `R` bound to the
+        /// kernel of `kind`.
+        macro_rules! dispatch_rolling {
+            ($kind:expr, $r:ident => $e:expr) => {
+                match $kind {
+                    RollingKind::None => {
+                        type $r = NoRolling;
+                        $e
+                    }
+                    $(RollingKind::$v => {
+                        type $r = <$crate::systems::contact::$file::$m as RollingSubModel>::Kernel;
+                        $e
+                    })*
+                }
+            };
+        }
+        pub(crate) use dispatch_rolling;
+    };
+}
+
+register! {
+    /// Constant torque (LIGGGHTS `rolling_friction cdt`): |τ| = μ_r R* |F_n| against the
+    /// rolling. `mu_r` [-].
+    ConstantTorque { mu_r } => rolling_constant_torque::ConstantTorque,
+}
