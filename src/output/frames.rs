@@ -1,8 +1,9 @@
 //! Particle frames for the tools users have:
 //!
 //! - VTK for ParaView: one `frames/frame_<step>.vtu` (UnstructuredGrid of vertex cells, ASCII)
-//!   per frame with point data `id` (1-based, [`crate::output::tags`]), `type` (1 bed, 2 glued, 3 intruder, 4 other), `radius` [m],
-//!   `velocity` [m/s], `omega` [rad/s], `force` [N], plus `frames.pvd`, the time series that
+//!   per frame with point data `id` (1-based, [`crate::output::tags`]), `type` (1 bed,
+//!   2 glued, 3 intruder, 4 other), `radius` [m], `velocity` [m/s], `omega` [rad/s],
+//!   `force` [N], plus `frames.pvd`, the time series that
 //!   ParaView opens (Glyph filter, scale by `radius`, sphere source of radius 1).
 //! - A LAMMPS-style text dump `dump.lammpstrj` that OVITO opens:
 //!   `ITEM: TIMESTEP`, `ITEM: NUMBER OF ATOMS`, `ITEM: BOX BOUNDS pp ff pp`,
