@@ -11,9 +11,9 @@ use std::path::{Path, PathBuf};
 /// Files whose presence means the folder holds a run (finished, interrupted or failed).
 pub const MARKERS: [&str; 3] = ["summary.json", "thermo.csv", "checkpoint.bin"];
 
-/// Every file `run`, `lift` and `plot` write into a run folder, by exact name (a sweep
+/// Every file `run`, `lift`, `plot` and a sweep task (`done.json`) write into a run folder, by exact name (a sweep
 /// folder's own files, `sweep.csv`, `lift_*.json` and Figs. 6-13, are not a run's).
-pub const OUTPUTS: [&str; 17] = [
+pub const OUTPUTS: [&str; 20] = [
     "scene.ron",
     "checkpoint.bin",
     "summary.json",
@@ -26,6 +26,9 @@ pub const OUTPUTS: [&str; 17] = [
     "dump.lammpstrj",
     "frames.pvd",
     "diagnosis.txt",
+    "contacts.dump",
+    "contacts_columns.txt",
+    "done.json",
     "lift.json",
     "fig5a_pressure.svg",
     "fig5b_solid_fraction.svg",
