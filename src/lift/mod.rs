@@ -1,8 +1,11 @@
 //! The lift-force experiment: models (Eq. 3, 5–7, 28–33), the intruder's radical Voronoi
-//! volume, the statistics of the tether force, and the sweep over intruder sizes, densities,
-//! angles and heights.
+//! volume, the statistics of the tether force (honest SEs, propagation, York fits, seed
+//! combination), and the sweep over intruder sizes, densities, angles and heights.
 
 pub mod experiment;
 pub mod models;
+pub mod propagate;
+pub mod seeds;
 pub mod stats;
 pub mod voronoi;
+pub mod york;
