@@ -275,7 +275,10 @@ pub fn plot_sweep(out: &Path, rs: &[LiftResult]) -> Result<Vec<String>, String> 
                     label: "ΔP/P0".into(),
                     xy: unit
                         .iter()
-                        .filter_map(|r| r.dp_over_p0.map(|v| (r.d_over_dp, v, 0.0)))
+                        .filter_map(|r| {
+                            r.dp_over_p0
+                                .map(|v| (r.d_over_dp, v, r.dp_over_p0_avg.map_or(0.0, |a| a.se)))
+                        })
                         .collect(),
                     color: JING,
                     filled: true,
@@ -284,7 +287,10 @@ pub fn plot_sweep(out: &Path, rs: &[LiftResult]) -> Result<Vec<String>, String> 
                     label: "ΔT/T0".into(),
                     xy: unit
                         .iter()
-                        .filter_map(|r| r.dt_over_t0.map(|v| (r.d_over_dp, v, 0.0)))
+                        .filter_map(|r| {
+                            r.dt_over_t0
+                                .map(|v| (r.d_over_dp, v, r.dt_over_t0_avg.map_or(0.0, |a| a.se)))
+                        })
                         .collect(),
                     color: MODEL,
                     filled: true,

@@ -14,6 +14,7 @@
 //! (one row per case), `lift_<case>.json`, and the figures (`granlift plot`).
 
 use crate::lift::experiment::{LiftResult, evaluate};
+use crate::lift::stats::Average;
 use crate::output::atomic::write_atomic;
 use crate::scene::schema::*;
 use crate::scene::{load, to_ron};
@@ -328,12 +329,20 @@ fn run_jobs(list: Vec<Job>, opts: &SweepOptions) -> Vec<String> {
     failures
 }
 
-/// Columns of `sweep.csv`.
-pub const COLUMNS: &str = "d_over_dp,rho_i_over_rho_p,theta_deg,y0_m,seed,lift,lift_se,spring_over_weight,dp_over_p0,dt_over_t0,eq32_33,f_bn_over_weight,jing,vdv_b130,vdv_b93,archimedes,phi,phi_i,i_theta,mu_bulk,neutral_rho_i_over_rho_p,window_start_s,window_end_s,averaging_s,flow_steady";
+/// Columns of `sweep.csv`: the original ones, then the statistics of every number (see
+/// docs/statistics.md).
+pub const COLUMNS: &str = "d_over_dp,rho_i_over_rho_p,theta_deg,y0_m,seed,lift,lift_se,spring_over_weight,dp_over_p0,dt_over_t0,eq32_33,f_bn_over_weight,jing,vdv_b130,vdv_b93,archimedes,phi,phi_i,i_theta,mu_bulk,neutral_rho_i_over_rho_p,window_start_s,window_end_s,averaging_s,flow_steady,\
+lift_avg_s,lift_tau_s,lift_t_over_tau,lift_resolved,spring_over_weight_se,\
+p1_pa,p1_pa_se,p1_pa_avg_s,p1_pa_tau_s,t1_j,t1_j_se,t1_j_avg_s,t1_j_tau_s,\
+p0_pa,p0_pa_se,p0_pa_avg_s,p0_pa_tau_s,t0_j,t0_j_se,t0_j_avg_s,t0_j_tau_s,\
+dp_over_p0_se,dp_over_p0_avg_s,dp_over_p0_resolved,dt_over_t0_se,dt_over_t0_avg_s,dt_over_t0_resolved,\
+eq32_33_se,eq32_33_avg_s,eq32_33_resolved,f_bn_over_weight_se,f_bn_over_weight_avg_s,f_bn_over_weight_resolved,\
+neutral_rho_i_over_rho_p_se,neutral_rho_i_over_rho_p_avg_s,\
+jing_se,vdv_b130_se,vdv_b93_se,archimedes_se";
 
 fn csv_row(r: &LiftResult) -> String {
     let o = |v: Option<f64>| v.map(|x| format!("{x:.6e}")).unwrap_or_default();
-    format!(
+    let mut row = format!(
         "{},{},{},{},{},{:.6e},{:.6e},{:.6e},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.4},{:.4},{:.4},{}",
         r.d_over_dp,
         r.rho_i_over_rho_p,
@@ -360,7 +369,94 @@ fn csv_row(r: &LiftResult) -> String {
         r.window_s[1],
         r.window_s[1] - r.window_s[0],
         r.flow_steady
-    )
+    );
+    row += &format!(
+        ",{:.4},{:.6e},{:.1},{},{:.6e}",
+        r.lift_avg_s, r.lift_tau_s, r.lift_t_over_tau, r.lift_resolved, r.lift_se
+    );
+    // a measured average: value, SE, averaging time, τ
+    let m = |a: Option<Average>| match a {
+        Some(a) => format!(
+            ",{:.6e},{:.6e},{:.4},{:.6e}",
+            a.mean, a.se, a.avg_s, a.tau_s
+        ),
+        None => ",,,,".into(),
+    };
+    for a in [r.p1, r.t1, r.p0, r.t0] {
+        row += &m(a);
+    }
+    // a derived number: SE, averaging time (of its least resolved input), resolved
+    let d = |a: Option<Average>, flag: bool| match a {
+        Some(a) if flag => format!(",{:.6e},{:.4},{}", a.se, a.avg_s, a.resolved),
+        Some(a) => format!(",{:.6e},{:.4}", a.se, a.avg_s),
+        None if flag => ",,,".into(),
+        None => ",,".into(),
+    };
+    for a in [r.dp_over_p0_avg, r.dt_over_t0_avg, r.eq33_avg, r.f_bn_avg] {
+        row += &d(a, true);
+    }
+    row += &d(r.neutral_avg, false);
+    // Jing, van der Vaart and Archimedes use φ, φ_I, I_θ, μ only, which carry no SE
+    row += ",,,,";
+    row
+}
+
+/// Columns of `sweep_seeds.csv`.
+pub const SEED_COLUMNS: &str = "d_over_dp,rho_i_over_rho_p,theta_deg,y0_m,seeds,lift,lift_se,lift_chi2,lift_dof,lift_p_value,dp_over_p0,dp_over_p0_se,dp_over_p0_chi2,dp_over_p0_p_value,dt_over_t0,dt_over_t0_se,dt_over_t0_chi2,dt_over_t0_p_value,lift_avg_s_total,all_resolved";
+
+/// The seeds of each (θ, y0, ρ_I/ρ_p, d_I/d_p) combined: weighted means, SEs and the
+/// chi-square check of their scatter ([`crate::lift::seeds::combine`]).
+pub fn seed_table(rs: &[&LiftResult]) -> String {
+    use crate::lift::seeds::combine;
+    let mut s = String::from(SEED_COLUMNS);
+    s += "\n";
+    let key = |r: &LiftResult| (r.theta_deg, r.y0_m, r.rho_i_over_rho_p, r.d_over_dp);
+    let mut k = 0;
+    while k < rs.len() {
+        let group: Vec<&LiftResult> = rs[k..]
+            .iter()
+            .take_while(|r| key(r) == key(rs[k]))
+            .copied()
+            .collect();
+        k += group.len();
+        let g0 = group[0];
+        let c = |f: &dyn Fn(&LiftResult) -> Option<(f64, f64)>| {
+            let xs: Option<Vec<(f64, f64)>> = group.iter().map(|r| f(r)).collect();
+            xs.and_then(|x| combine(&x))
+        };
+        let lift = c(&|r| Some((r.lift, r.lift_se)));
+        let dp = c(&|r| Some((r.dp_over_p0?, r.dp_over_p0_avg?.se)));
+        let dt = c(&|r| Some((r.dt_over_t0?, r.dt_over_t0_avg?.se)));
+        let e = |v: Option<crate::lift::seeds::Combined>, dof: bool| match v {
+            Some(c) if dof => format!(
+                ",{:.6e},{:.6e},{:.4},{},{:.4}",
+                c.mean, c.se, c.chi2, c.dof, c.p_value
+            ),
+            Some(c) => format!(
+                ",{:.6e},{:.6e},{:.4},{:.4}",
+                c.mean, c.se, c.chi2, c.p_value
+            ),
+            None if dof => ",,,,,".into(),
+            None => ",,,,".into(),
+        };
+        s += &format!(
+            "{},{},{},{},{}",
+            g0.d_over_dp,
+            g0.rho_i_over_rho_p,
+            g0.theta_deg,
+            g0.y0_m,
+            group.len()
+        );
+        s += &e(lift, true);
+        s += &e(dp, false);
+        s += &e(dt, false);
+        s += &format!(
+            ",{:.4},{}\n",
+            group.iter().map(|r| r.lift_avg_s).sum::<f64>(),
+            group.iter().all(|r| r.lift_resolved)
+        );
+    }
+    s
 }
 
 /// Write `sweep.csv` from the results (sorted by the case parameters).
@@ -370,7 +466,9 @@ pub fn write_table(out: &Path, sw: &Sweep, results: &[LiftResult]) -> std::io::R
         env!("CARGO_PKG_VERSION"),
         sw.name
     );
-    s += "# lift = F_lift/(m_I g_y) = 1 - <F_s,y>/(m_I g_y), lift_se its block-averaging standard error; spring_over_weight = -<F_s,y>/(m_I g_y) (paper's F_s, Fig. 6)\n";
+    s += "# lift = F_lift/(m_I g_y) = 1 - <F_s,y>/(m_I g_y), lift_se its standard error s sqrt(2 tau/N) with tau the integrated autocorrelation time; spring_over_weight = -<F_s,y>/(m_I g_y) (paper's F_s, Fig. 6)\n";
+    s += "# <x>_se: standard error; <x>_avg_s: averaging time [s] (derived numbers: of their least resolved input); <x>_tau_s: integrated autocorrelation time [s]; lift_t_over_tau = T/tau; <x>_resolved: T/tau >= 50 and the block-averaging cross-check agrees (docs/statistics.md)\n";
+    s += "# p1_pa, t1_j: the intruder run's probe P [Pa] and T [J] over the window; p0_pa, t0_j: the reference run's at the same place; SEs of dp_over_p0, dt_over_t0, eq32_33, f_bn_over_weight, neutral_rho_i_over_rho_p by the delta method (P1, T1 through their joint series); jing_se, vdv_*_se, archimedes_se are empty (phi, phi_I, I_theta, mu carry no SE)\n";
     s += "# dp_over_p0, dt_over_t0: intruder run minus reference run at the intruder position; eq32_33 = (2 - exp(-dT/T0 + dP/P0)) rho_p/rho_I\n";
     s += &format!(
         "# jing: Eq. (7) times phi; vdv_*: van der Vaart Eq. (5)-(6) with phi_I from the radical Voronoi cell, Saffman scale Sigma = {:.6} (S = Sigma rho_p g_y d_p^2)\n",
@@ -391,11 +489,20 @@ pub fn write_table(out: &Path, sw: &Sweep, results: &[LiftResult]) -> std::io::R
     let (pts, fit) = crate::lift::experiment::fit_a_over(rs.iter().copied());
     if let Some((a, se)) = fit {
         s += &format!(
-            "# Eq. (29) fit over the {} cases: F_s = F_bn / a, a = {a:.4} +- {se:.4} (paper: 0.55 +- 0.035)\n",
+            "# Eq. (29) York errors-in-variables fit through the origin over the {} cases: F_s = F_bn / a, a = {a:.4} +- {se:.4} (paper: 0.55 +- 0.035)\n",
             pts.len()
         );
     }
-    write_atomic(&out.join("sweep.csv"), s.as_bytes())
+    write_atomic(&out.join("sweep.csv"), s.as_bytes())?;
+    let mut t = format!(
+        "# granlift {} sweep {}: the seeds of each case combined\n",
+        env!("CARGO_PKG_VERSION"),
+        sw.name
+    );
+    t += "# <x>: inverse-variance weighted mean over the seeds, <x>_se = 1/sqrt(sum 1/se_i^2); <x>_chi2 = sum ((x_i - mean)/se_i)^2 with lift_dof = seeds - 1 degrees of freedom, <x>_p_value = P(chi2_dof >= chi2) (small: the quoted SEs understate the seeds' scatter; 1 with one seed)\n";
+    t += "# lift_avg_s_total: the seeds' averaging times added [s]; all_resolved: every seed's lift average resolved (T/tau >= 50)\n";
+    t += &seed_table(&rs);
+    write_atomic(&out.join("sweep_seeds.csv"), t.as_bytes())
 }
 
 /// Run (or continue) a sweep.
@@ -503,5 +610,80 @@ pub fn run_sweep(path: &Path, opts: &SweepOptions) -> Result<Vec<LiftResult>, St
         Ok(results)
     } else {
         Err(failures.join("\n"))
+    }
+}
+
+#[cfg(test)]
+mod stats_columns {
+    use super::*;
+
+    fn result(d: f64, seed: u64, lift: f64, se: f64) -> LiftResult {
+        let a = Average {
+            mean: 0.1,
+            se: 0.01,
+            avg_s: 5.0,
+            tau_s: 0.05,
+            t_over_tau: 100.0,
+            tau_block_s: None,
+            resolved: true,
+            samples: 500,
+        };
+        LiftResult {
+            d_over_dp: d,
+            seed,
+            lift,
+            lift_se: se,
+            lift_avg_s: 5.0,
+            lift_resolved: true,
+            dp_over_p0: Some(0.1),
+            dp_over_p0_avg: Some(a),
+            p1: Some(a),
+            neutral_avg: Some(a),
+            ..Default::default()
+        }
+    }
+
+    #[test]
+    fn every_row_has_every_column() {
+        let n = COLUMNS.split(',').count();
+        for r in [result(2.0, 1, 1.0, 0.1), LiftResult::default()] {
+            assert_eq!(csv_row(&r).split(',').count(), n);
+        }
+        let names: Vec<&str> = COLUMNS.split(',').collect();
+        let mut dedup = names.clone();
+        dedup.sort();
+        dedup.dedup();
+        assert_eq!(dedup.len(), names.len(), "column names are unique");
+    }
+
+    #[test]
+    fn seeds_are_combined_per_case() {
+        // two seeds at d = 2 (1.0 ± 0.1 and 1.4 ± 0.1: mean 1.2, SE 0.1/sqrt 2, χ² = 8),
+        // one at d = 4
+        let rs = [
+            result(2.0, 1, 1.0, 0.1),
+            result(2.0, 2, 1.4, 0.1),
+            result(4.0, 1, 0.9, 0.05),
+        ];
+        let refs: Vec<&LiftResult> = rs.iter().collect();
+        let t = seed_table(&refs);
+        let lines: Vec<&str> = t.lines().collect();
+        assert_eq!(lines.len(), 3);
+        let head: Vec<&str> = lines[0].split(',').collect();
+        let row: Vec<&str> = lines[1].split(',').collect();
+        assert_eq!(row.len(), head.len());
+        let f = |n: &str| {
+            row[head.iter().position(|h| *h == n).unwrap()]
+                .parse::<f64>()
+                .unwrap()
+        };
+        assert_eq!(f("seeds"), 2.0);
+        // printed to 7 significant digits: ±1e-6
+        assert!((f("lift") - 1.2).abs() < 1e-6);
+        assert!((f("lift_se") - 0.1 / 2f64.sqrt()).abs() < 1e-6);
+        assert!((f("lift_chi2") - 8.0).abs() < 1e-6);
+        // P(χ²_1 ≥ 8) = erfc(2) = 0.004678
+        assert!((f("lift_p_value") - 0.0047).abs() < 1e-4);
+        assert!(lines[2].starts_with("4,"));
     }
 }

@@ -7,7 +7,8 @@
 //!    the flow's kinetic energy and mean u_x (thermo.csv), and the MSER point of the spring
 //!    force (tether.csv). It ends with the run.
 //! 2. F_lift = −(F_s + F_g): L = F_lift/(ρ_I V_I g_y) = 1 − ⟨F_s,y⟩/(m_I g_y), with the
-//!    standard error of ⟨F_s,y⟩ from block averaging (block size reported).
+//!    standard error of ⟨F_s,y⟩ from its integrated autocorrelation time
+//!    ([`super::stats::average`]), which is reported with T/τ and `lift_resolved`.
 //! 3. P1, T1: the intruder run's point probe over the window; P0, T0: the reference run's
 //!    probe channel of the same d_I (same CG radii, same height); P0 also hydrostatic,
 //!    ρ_p φ |g_y| (h_c − y0).
@@ -15,13 +16,15 @@
 //!    Voronoi cell of the intruder in the final state.
 
 use super::models::*;
-use super::stats::{block_average, mser};
+use super::propagate::through_series;
+use super::stats::{Average, average, mser};
 use super::voronoi::{Bounds, Site, radical_cell_volume};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 /// Everything measured and predicted for one intruder run. Forces normalised by m_I g_y.
 #[derive(Debug, Clone, Default, Serialize, Deserialize, PartialEq)]
+#[serde(default)]
 pub struct LiftResult {
     pub run: String,
     pub d_over_dp: f64,
@@ -38,14 +41,24 @@ pub struct LiftResult {
     /// F_lift/(m_I g_y) and its standard error.
     pub lift: f64,
     pub lift_se: f64,
-    pub block_samples: usize,
-    pub blocks: usize,
+    /// The spring force's averaging time T [s], integrated autocorrelation time τ [s], T/τ,
+    /// and whether the average is resolved (T/τ ≥ 50, block cross-check agrees).
+    pub lift_avg_s: f64,
+    pub lift_tau_s: f64,
+    pub lift_t_over_tau: f64,
+    pub lift_resolved: bool,
     /// −⟨F_s,y⟩/(m_I g_y): the paper's F_s of Fig. 6 (upward net force held by the spring).
     pub spring_over_weight: f64,
     pub p1_pa: f64,
     pub t1_j: f64,
+    /// The intruder run's probe averages with their SE, T, τ and flags.
+    pub p1: Option<Average>,
+    pub t1: Option<Average>,
     pub p0_pa: Option<f64>,
     pub t0_j: Option<f64>,
+    /// The reference run's probe averages.
+    pub p0: Option<Average>,
+    pub t0: Option<Average>,
     pub p0_hydrostatic_pa: Option<f64>,
     pub dp_over_p0: Option<f64>,
     pub dt_over_t0: Option<f64>,
@@ -62,6 +75,12 @@ pub struct LiftResult {
     pub vdv_b93: Option<f64>,
     pub vdv_sigma: f64,
     pub archimedes: Option<f64>,
+    /// SEs by propagation (with the averaging time and flags of the least resolved input).
+    pub dp_over_p0_avg: Option<Average>,
+    pub dt_over_t0_avg: Option<Average>,
+    pub eq33_avg: Option<Average>,
+    pub f_bn_avg: Option<Average>,
+    pub neutral_avg: Option<Average>,
 }
 
 /// A CSV with `#` comments: the column names and the rows.
@@ -110,8 +129,8 @@ fn steady_from(t: &[f64], x: &[f64]) -> (f64, bool) {
     (t.get(k).copied().unwrap_or(0.0), ok)
 }
 
-/// Mean of a probe channel over a time window.
-fn probe_mean(dir: &Path, d_i: f64, t0: f64, t1: f64) -> Option<(f64, f64, usize)> {
+/// The P and T series of a probe channel over a time window, and their sample interval [s].
+fn probe_series(dir: &Path, d_i: f64, t0: f64, t1: f64) -> Option<(Vec<f64>, Vec<f64>, f64)> {
     let (h, rows) = read_csv(&dir.join("probe.csv")).ok()?;
     let (t, d, p, tt) = (
         column(&h, &rows, "t_s").ok()?,
@@ -122,14 +141,14 @@ fn probe_mean(dir: &Path, d_i: f64, t0: f64, t1: f64) -> Option<(f64, f64, usize
     let sel: Vec<usize> = (0..t.len())
         .filter(|&k| (d[k] - d_i).abs() < 1e-9 && t[k] >= t0 && t[k] <= t1 + 1e-12)
         .collect();
-    if sel.is_empty() {
+    if sel.len() < 2 {
         return None;
     }
-    let n = sel.len() as f64;
+    let dt = (t[sel[sel.len() - 1]] - t[sel[0]]) / (sel.len() - 1) as f64;
     Some((
-        sel.iter().map(|&k| p[k]).sum::<f64>() / n,
-        sel.iter().map(|&k| tt[k]).sum::<f64>() / n,
-        sel.len(),
+        sel.iter().map(|&k| p[k]).collect(),
+        sel.iter().map(|&k| tt[k]).collect(),
+        dt,
     ))
 }
 
@@ -218,8 +237,11 @@ pub fn evaluate(dir: &Path, reference: Option<&Path>, sigma: f64) -> Result<Lift
         .map(|i| fs[i])
         .collect();
     let t1 = ts.last().copied().unwrap_or(t0);
-    let (mean_fs, se_fs, bsz, nb) = block_average(&win)
+    // the tether sample interval: tether_every steps of dt
+    let dt_s = scene.time.dt * scene.output.tether_every as f64;
+    let fs_avg = average(&win, dt_s)
         .ok_or_else(|| format!("{}: too few tether samples after {t0:.3} s", dir.display()))?;
+    let (mean_fs, se_fs) = (fs_avg.mean, fs_avg.se);
     let mut r = LiftResult {
         run: dir.display().to_string(),
         d_over_dp: intr.diameter / d_p,
@@ -233,15 +255,20 @@ pub fn evaluate(dir: &Path, reference: Option<&Path>, sigma: f64) -> Result<Lift
         flow_steady: ok_ke && ok_ux,
         lift: 1.0 - mean_fs / weight,
         lift_se: se_fs / weight,
-        block_samples: bsz,
-        blocks: nb,
+        lift_avg_s: fs_avg.avg_s,
+        lift_tau_s: fs_avg.tau_s,
+        lift_t_over_tau: fs_avg.t_over_tau,
+        lift_resolved: fs_avg.resolved,
         spring_over_weight: -mean_fs / weight,
         vdv_sigma: sigma,
         ..Default::default()
     };
-    if let Some((p1, t1v, _)) = probe_mean(dir, intr.diameter, t0, t1) {
-        r.p1_pa = p1;
-        r.t1_j = t1v;
+    let probe = probe_series(dir, intr.diameter, t0, t1);
+    if let Some((ps, tts, dt)) = &probe {
+        r.p1 = average(ps, *dt);
+        r.t1 = average(tts, *dt);
+        r.p1_pa = ps.iter().sum::<f64>() / ps.len() as f64;
+        r.t1_j = tts.iter().sum::<f64>() / tts.len() as f64;
     }
     r.phi_i = intruder_phi_i(dir, &scene);
     let rho_ratio = rho_p / intr.density;
@@ -263,13 +290,38 @@ pub fn evaluate(dir: &Path, reference: Option<&Path>, sigma: f64) -> Result<Lift
             r.mu_bulk = Some(mu[k]);
         }
         // the reference probe over its whole window
-        if let Some((p0, t0v, _)) =
-            probe_mean(refdir, intr.diameter, f64::NEG_INFINITY, f64::INFINITY)
+        if let Some((ps, tts, dt)) =
+            probe_series(refdir, intr.diameter, f64::NEG_INFINITY, f64::INFINITY)
         {
+            r.p0 = average(&ps, dt);
+            r.t0 = average(&tts, dt);
+            let p0 = ps.iter().sum::<f64>() / ps.len() as f64;
+            let t0v = tts.iter().sum::<f64>() / tts.len() as f64;
             r.p0_pa = Some(p0);
             r.t0_j = Some(t0v);
             r.dp_over_p0 = Some((r.p1_pa - p0) / p0);
             r.dt_over_t0 = Some((r.t1_j - t0v) / t0v);
+        }
+        // propagated SEs: v = [P1, T1 | P0, T0], P1 and T1 through their joint series
+        if let (Some((ps, tts, dt)), Some(p0), Some(t0a)) = (&probe, r.p0, r.t0) {
+            let s: [&[f64]; 2] = [ps, tts];
+            let refs = [p0, t0a];
+            let x = |v: &[f64]| exponent((v[1] - v[3]) / v[3], (v[0] - v[2]) / v[2]);
+            r.dp_over_p0_avg = through_series(&|v| (v[0] - v[2]) / v[2], &s, *dt, &refs);
+            r.dt_over_t0_avg = through_series(&|v| (v[1] - v[3]) / v[3], &s, *dt, &refs);
+            r.eq33_avg = through_series(&|v| eq33(x(v), rho_ratio), &s, *dt, &refs);
+            // the neutral density ratio exists only where 2 − e^x > 0
+            r.neutral_avg =
+                through_series(&|v| 2.0 - x(v).exp(), &s, *dt, &refs).filter(|a| a.mean > 0.0);
+            if let Some(phi) = phi {
+                let v_i = volume(intr.diameter);
+                r.f_bn_avg = through_series(
+                    &|v| f_bn(x(v), rho_p, phi, g_y, v_i) / weight,
+                    &s,
+                    *dt,
+                    &refs,
+                );
+            }
         }
         if let (Some(dp), Some(dt)) = (r.dp_over_p0, r.dt_over_t0) {
             let x = exponent(dt, dp);
@@ -320,10 +372,14 @@ pub fn evaluate(dir: &Path, reference: Option<&Path>, sigma: f64) -> Result<Lift
 /// The report `granlift lift` prints.
 pub fn report(r: &LiftResult) -> String {
     let o = |v: Option<f64>| v.map(|x| format!("{x:.4}")).unwrap_or_else(|| "-".into());
+    let pm = |v: Option<f64>, a: Option<Average>| match (v, a) {
+        (Some(v), Some(a)) => format!("{v:.4} ± {:.4}", a.se),
+        (v, _) => o(v),
+    };
     format!(
         "intruder d_I/d_p = {}, rho_I/rho_p = {}, theta = {} deg, y0 = {} m\n\
          window t = {:.3} .. {:.3} s ({}; flow steady: {})\n\
-         F_lift/(m_I g_y) = {:.4} ± {:.4} (block averaging: {} blocks of {} samples)\n\
+         F_lift/(m_I g_y) = {:.4} ± {:.4} (over {:.3} s, correlation time {:.4} s, T/tau = {:.0}, resolved: {})\n\
          dP/P0 = {}, dT/T0 = {} (P1 = {:.1} Pa, P0 = {} Pa, hydrostatic P0 = {} Pa)\n\
          Eq. (32/33) = {}, Jing = {}, van der Vaart b0=130: {}, b0=93: {} (Σ = {:.4}), Archimedes = {}, φ_I = {}\n",
         r.d_over_dp,
@@ -336,14 +392,16 @@ pub fn report(r: &LiftResult) -> String {
         r.flow_steady,
         r.lift,
         r.lift_se,
-        r.blocks,
-        r.block_samples,
-        o(r.dp_over_p0),
-        o(r.dt_over_t0),
+        r.lift_avg_s,
+        r.lift_tau_s,
+        r.lift_t_over_tau,
+        r.lift_resolved,
+        pm(r.dp_over_p0, r.dp_over_p0_avg),
+        pm(r.dt_over_t0, r.dt_over_t0_avg),
         r.p1_pa,
         o(r.p0_pa),
         o(r.p0_hydrostatic_pa),
-        o(r.eq33),
+        pm(r.eq33, r.eq33_avg),
         o(r.jing),
         o(r.vdv_b130),
         o(r.vdv_b93),
@@ -356,13 +414,31 @@ pub fn report(r: &LiftResult) -> String {
 /// (F_bn, F_s) points over the intruder weight, and the Eq. (29) fit (a, SE).
 pub type FitA = (Vec<(f64, f64)>, Option<(f64, f64)>);
 
-/// The Eq. (29) fit of a over the runs that have F_bn: (F_bn, F_s) pairs normalised by the
-/// intruder weight, and the fit (a, SE) when there are enough of them.
+/// The Eq. (29) fit of a over the runs that have F_bn with an SE: F_s = F_bn / a through the
+/// origin as a York errors-in-variables fit ([`super::york::fit_through_origin`]; σx = SE of
+/// F_bn/(m_I g_y), σy = SE of F_s/(m_I g_y) = `lift_se`, their correlation taken as 0: the
+/// tether force and the probe stresses are different observables). Slope b = 1/a,
+/// SE(a) = SE(b)/b². Returns the (F_bn, F_s) pairs normalised by the intruder weight and the
+/// fit when there are at least two usable points.
 pub fn fit_a_over<'a>(rs: impl IntoIterator<Item = &'a LiftResult>) -> FitA {
-    let pts: Vec<(f64, f64)> = rs
-        .into_iter()
-        .filter_map(|r| r.f_bn_over_weight.map(|b| (b, r.spring_over_weight)))
-        .collect();
-    let fit = crate::lift::models::fit_a(&pts);
+    let mut pts = Vec::new();
+    let mut york = Vec::new();
+    for r in rs {
+        if let Some(b) = r.f_bn_over_weight {
+            pts.push((b, r.spring_over_weight));
+            if let Some(a) = r.f_bn_avg {
+                york.push(super::york::Point {
+                    x: b,
+                    y: r.spring_over_weight,
+                    sx: a.se,
+                    sy: r.lift_se,
+                    r: 0.0,
+                });
+            }
+        }
+    }
+    let fit = super::york::fit_through_origin(&york)
+        .filter(|f| f.b != 0.0)
+        .map(|f| (1.0 / f.b, f.se_b / (f.b * f.b)));
     (pts, fit)
 }
