@@ -1,6 +1,7 @@
 //! The commands of the CLI, as library functions: the grammar ([`cli`]), carrying a command
 //! out ([`commands`]), and one module per command's work (`main.rs` only parses and exits).
 
+pub mod adaptive_stop;
 pub mod bench;
 pub mod check;
 pub mod cli;

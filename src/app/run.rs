@@ -789,6 +789,8 @@ impl Runner<'_> {
         let mut session_steps = 0u64;
         let session_rebuilds_from = self.sim.lists.rebuilds;
         let watch_every = sc.watchdog.every;
+        // the adaptive stop (`time.until_se`), checked at fixed step multiples only
+        let stop = crate::app::adaptive_stop::StopRule::of(&sc);
         if !self.opts.resume {
             // a last good state exists from the start
             self.checkpoint(0.0)?;
@@ -806,7 +808,9 @@ impl Runner<'_> {
                     .is_some_and(|n| session_steps + 1 >= n);
             let ck_due =
                 interrupted || last_ck.elapsed().as_secs_f64() >= sc.output.checkpoint_wall_s;
-            if diag || ck_due || self.observes(next, total) {
+            // a run may end at a check step: its state must be synchronous (not fused)
+            let stop_due = stop.as_ref().is_some_and(|r| r.due(next));
+            if diag || ck_due || stop_due || self.observes(next, total) {
                 self.sim.step(diag);
             } else {
                 self.sim.step_fused(diag);
@@ -830,6 +834,27 @@ impl Runner<'_> {
             self.sim.timers.add("output", t_obs.elapsed());
             if next.is_multiple_of(200) {
                 progress.update(next, self.sim.time(), t_end, "");
+            }
+            // before the checkpoint of an interruption, so that a run interrupted at a check
+            // step that reaches the target stops there on resume as well
+            if let Some(rule) = &stop
+                && stop_due
+                && next < total
+            {
+                self.streams.lengths().map_err(io("flushing the outputs"))?;
+                if rule
+                    .reached(&self.opts.out.join("tether.csv"))
+                    .map_err(RunError::Io)?
+                {
+                    if !self.opts.quiet {
+                        eprintln!(
+                            "until_se: the lift SE reached {} at step {next} (t = {:.4} s)",
+                            rule.target_se,
+                            self.sim.time()
+                        );
+                    }
+                    break;
+                }
             }
             if ck_due {
                 // checkpoints only from a watchdog-clean state

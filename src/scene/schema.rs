@@ -306,6 +306,28 @@ pub struct Time {
     /// Allow dt > t_c/10 (for deliberate accuracy and stability studies only).
     #[serde(default)]
     pub unsafe_dt: bool,
+    /// Adaptive stop of an intruder run: end as soon as the lift SE reaches a target
+    /// (`duration` is then the time cap). See docs/statistics.md. Left out of the written
+    /// form when absent, so that the scenes (and their hashes) of runs without it are unchanged.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub until_se: Option<UntilSe>,
+}
+
+/// The adaptive stop: the lift's SE (over the tether series from the averaging start
+/// `output.profiles.start`) is evaluated at the steps that are multiples of `check_every`,
+/// and the run ends at the first such step where it is at most `se`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct UntilSe {
+    /// Target SE of F_lift/(m_I g_y).
+    pub se: f64,
+    /// Check cadence [steps]; a multiple of `output.tether_every`.
+    #[serde(default = "default_check_every")]
+    pub check_every: u64,
+}
+
+fn default_check_every() -> u64 {
+    10_000
 }
 
 /// The step scheme.

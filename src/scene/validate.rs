@@ -327,6 +327,31 @@ fn check_basic(scene: &Scene, c: &mut Checker) {
         scene.time.duration,
         "the duration [s]",
     );
+    if let Some(u) = &scene.time.until_se {
+        c.positive(
+            &["time", "until_se", "se"],
+            u.se,
+            "the target SE of the lift",
+        );
+        if scene.intruder.is_none() {
+            c.err(
+                &["time", "until_se"],
+                "until_se needs an intruder (it stops on the lift's SE)",
+                None,
+            );
+        }
+        let te = scene.output.tether_every;
+        if u.check_every == 0 || te == 0 || !u.check_every.is_multiple_of(te) {
+            c.err(
+                &["time", "until_se", "check_every"],
+                format!(
+                    "check_every ({}) must be a positive multiple of output.tether_every ({te})",
+                    u.check_every
+                ),
+                None,
+            );
+        }
+    }
     if let Some(s) = &scene.time.settle {
         c.non_negative(
             &["time", "settle", "duration"],

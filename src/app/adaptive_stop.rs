@@ -1,0 +1,95 @@
+//! The adaptive stop of an intruder run (`time.until_se`): the run ends at the first step
+//! that is a multiple of `check_every` where the lift's standard error has reached the
+//! target; `time.duration` is the cap.
+//!
+//! The SE is that of [`crate::lift::stats::average`] over the spring forces F_s,y in
+//! `tether.csv` from the averaging start (`output.profiles.start`), over m_I g_y. It is read
+//! back from the file as written (the same decimal digits an uninterrupted run, a resumed
+//! one and `granlift lift` see), and checked only at fixed step multiples, so a resumed or
+//! requeued case stops at exactly the step an uninterrupted one does. `granlift lift` may
+//! start its window later (MSER) and so quote a slightly larger SE than the stop saw.
+
+use crate::lift::experiment::read_csv;
+use crate::lift::models::volume;
+use crate::scene::Scene;
+use std::path::Path;
+
+/// When and on what to stop.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StopRule {
+    pub target_se: f64,
+    pub check_every: u64,
+    /// The averaging start [s].
+    pub start_s: f64,
+    /// m_I g_y [N].
+    pub weight: f64,
+    /// The tether sample interval [s].
+    pub dt_sample: f64,
+}
+
+impl StopRule {
+    /// The rule of a scene (defaults filled in), if it has one.
+    pub fn of(scene: &Scene) -> Option<StopRule> {
+        let u = scene.time.until_se.as_ref()?;
+        let intr = scene.intruder.as_ref()?;
+        let g_y = crate::scene::resolve(scene).gravity.y.abs();
+        Some(StopRule {
+            target_se: u.se,
+            check_every: u.check_every,
+            start_s: scene
+                .output
+                .profiles
+                .start
+                .unwrap_or(0.5 * scene.time.duration),
+            weight: intr.density * volume(intr.diameter) * g_y,
+            dt_sample: scene.time.dt * scene.output.tether_every as f64,
+        })
+    }
+
+    /// Is `step` a check step?
+    pub fn due(&self, step: u64) -> bool {
+        step > 0 && step.is_multiple_of(self.check_every)
+    }
+
+    /// The lift SE over the tether series in `tether.csv` from the averaging start; `None`
+    /// while there are too few samples (under 32).
+    pub fn lift_se(&self, tether_csv: &Path) -> Result<Option<f64>, String> {
+        let (h, rows) = read_csv(tether_csv)?;
+        let col = |n: &str| {
+            h.iter()
+                .position(|c| c == n)
+                .ok_or_else(|| format!("{}: no column {n}", tether_csv.display()))
+        };
+        let (kt, kf) = (col("t_s")?, col("spring_force_n")?);
+        let f: Vec<f64> = rows
+            .iter()
+            .filter(|r| r.get(kt).is_some_and(|t| *t >= self.start_s))
+            .filter_map(|r| r.get(kf).copied())
+            .collect();
+        Ok(crate::lift::stats::average(&f, self.dt_sample).map(|a| a.se / self.weight))
+    }
+
+    /// Has the target been reached?
+    pub fn reached(&self, tether_csv: &Path) -> Result<bool, String> {
+        Ok(self
+            .lift_se(tether_csv)?
+            .is_some_and(|se| se <= self.target_se))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn checks_fall_on_fixed_multiples() {
+        let r = StopRule {
+            target_se: 0.05,
+            check_every: 1000,
+            start_s: 0.0,
+            weight: 1.0,
+            dt_sample: 1e-4,
+        };
+        assert!(!r.due(0) && !r.due(999) && r.due(1000) && r.due(5000) && !r.due(5001));
+    }
+}
