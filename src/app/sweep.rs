@@ -60,6 +60,11 @@ pub struct Sweep {
     /// Scale Σ of van der Vaart's Saffman term (S = Σ ρ_p g_y d_p²); default π/6.
     #[serde(default)]
     pub vdv_sigma: Option<f64>,
+    /// Adaptive stop of every case: `UntilSe(se, check_every)` ends a case when its lift SE
+    /// reaches `se` (checked at multiples of `check_every` steps, a multiple of the cases'
+    /// tether cadence of 10 steps); `measure` is then the cap. See docs/statistics.md.
+    #[serde(default)]
+    pub until_se: Option<UntilSe>,
 }
 
 fn one() -> Vec<f64> {
@@ -117,10 +122,26 @@ fn hash_of(scene: &Scene) -> String {
 pub fn load_sweep(path: &Path) -> Result<Sweep, String> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| format!("cannot read sweep file {}: {e}", path.display()))?;
-    load::ron_options()
+    let sw = load::ron_options()
         .from_str::<Sweep>(&text)
-        .map_err(|e| format!("{}:{}: {}", path.display(), e.span, e.code))
+        .map_err(|e| format!("{}:{}: {}", path.display(), e.span, e.code))?;
+    if let Some(u) = &sw.until_se
+        && (!(u.se.is_finite() && u.se > 0.0)
+            || u.check_every == 0
+            || !u.check_every.is_multiple_of(CASE_TETHER_EVERY))
+    {
+        return Err(format!(
+            "{}: until_se: se must be a positive number (got {}) and check_every a positive multiple of {CASE_TETHER_EVERY} steps (got {})",
+            path.display(),
+            u.se,
+            u.check_every
+        ));
+    }
+    Ok(sw)
 }
+
+/// The tether cadence of every case [steps].
+const CASE_TETHER_EVERY: u64 = 10;
 
 /// The cases of a sweep.
 pub fn cases(sw: &Sweep, base: &Scene) -> Vec<Case> {
@@ -221,7 +242,8 @@ pub fn case_scene(sw: &Sweep, base: &Scene, c: &Case) -> Scene {
         z: None,
     });
     s.output.profiles.start = Some(t0);
-    s.output.tether_every = 10;
+    s.output.tether_every = CASE_TETHER_EVERY;
+    s.time.until_se = sw.until_se.clone();
     s.probes.point = Some(PointProbe {
         every: sw.probe_every,
         reference_diameters: vec![],
@@ -641,6 +663,39 @@ mod stats_columns {
             neutral_avg: Some(a),
             ..Default::default()
         }
+    }
+
+    #[test]
+    fn a_sweep_passes_its_adaptive_stop_to_the_cases() {
+        let dir = std::env::temp_dir().join(format!("granlift-sweep-until-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let write = |name: &str, extra: &str| {
+            let p = dir.join(name);
+            let text = format!(
+                "Sweep(name: \"u\", base: \"b.ron\", d_over_dp: [2.0], develop: 1.0, equilibrate: 0.1, measure: 5.0, reference_measure: 1.0{extra})"
+            );
+            std::fs::write(&p, text).unwrap();
+            p
+        };
+        let sw = load_sweep(&write(
+            "ok.ron",
+            ", until_se: UntilSe(se: 0.05, check_every: 5000)",
+        ))
+        .unwrap();
+        assert_eq!(sw.until_se.as_ref().map(|u| u.se), Some(0.05));
+        let (base, _, _) =
+            load::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/quick.ron")).unwrap();
+        let c = &cases(&sw, &base)[0];
+        assert_eq!(case_scene(&sw, &base, c).time.until_se, sw.until_se);
+        let e = load_sweep(&write(
+            "bad.ron",
+            ", until_se: UntilSe(se: 0.05, check_every: 15)",
+        ))
+        .unwrap_err();
+        assert!(e.contains("bad.ron") && e.contains("multiple of 10"), "{e}");
+        let e = load_sweep(&write("neg.ron", ", until_se: UntilSe(se: -1.0)")).unwrap_err();
+        assert!(e.contains("positive number"), "{e}");
+        let _ = std::fs::remove_dir_all(dir);
     }
 
     #[test]
