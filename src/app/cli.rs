@@ -1,7 +1,7 @@
 //! The command line's grammar (clap): the commands, their arguments and help texts.
 //! `main.rs` parses it; [`crate::app::commands::execute`] carries a command out.
 
-use clap::{Parser, Subcommand};
+use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 
 #[derive(Parser)]
@@ -13,6 +13,31 @@ use std::path::PathBuf;
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,
+}
+
+/// What `run`, `check`, `bench` and `sweep` may change in the scene they read.
+#[derive(Args, Debug, Clone, Default)]
+pub struct SceneArgs {
+    /// Change one field of the scene, e.g. `--set time.dt=5e-6`, `--set
+    /// contact.normal=Hooke(k_n:2e5)`, `--set species[1].density=3000`: a dotted path with
+    /// list indices and a RON value, typed and validated like the file; repeatable, applied
+    /// in order. For `sweep`, keys starting `sweep.` change the sweep file, the others the
+    /// base scene.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+    /// Accept a scene whose estimated memory exceeds this machine's available memory.
+    #[arg(long)]
+    pub allow_large: bool,
+}
+
+impl SceneArgs {
+    /// The scene-loading options these arguments ask for.
+    pub fn load_options(&self) -> crate::scene::LoadOptions {
+        crate::scene::LoadOptions {
+            sets: self.set.clone(),
+            allow_large: self.allow_large,
+        }
+    }
 }
 
 #[derive(Subcommand)]
@@ -42,9 +67,15 @@ pub enum Command {
         /// Start from the final state of another run (its folder or checkpoint file).
         #[arg(long)]
         from: Option<PathBuf>,
+        #[command(flatten)]
+        args: SceneArgs,
     },
     /// Validate a scene and print its derived numbers; runs nothing.
-    Check { scene: PathBuf },
+    Check {
+        scene: PathBuf,
+        #[command(flatten)]
+        args: SceneArgs,
+    },
     /// Evaluate an intruder run: lift ± error, ΔP/P0, ΔT/T0 and the models.
     Lift {
         run: PathBuf,
@@ -78,6 +109,8 @@ pub enum Command {
         /// Print the run folders and stop.
         #[arg(long)]
         plan: bool,
+        #[command(flatten)]
+        args: SceneArgs,
     },
     /// Write a run's state (checkpoint) as a LAMMPS data file (atom_style sphere, SI units).
     ExportLammps {
@@ -133,6 +166,8 @@ pub enum Command {
         /// changes no result).
         #[arg(long)]
         ab_prefetch: bool,
+        #[command(flatten)]
+        args: SceneArgs,
     },
 }
 
@@ -155,6 +190,32 @@ mod tests {
         match c.command {
             Command::Bench { steps, threads, .. } => assert_eq!((steps, threads), (2000, 1)),
             _ => panic!("not bench"),
+        }
+    }
+
+    #[test]
+    fn set_is_repeatable_on_every_scene_command() {
+        for cmd in ["run", "check", "bench", "sweep"] {
+            let c = Cli::try_parse_from([
+                "granlift",
+                cmd,
+                "s.ron",
+                "--set",
+                "time.dt=5e-6",
+                "--set",
+                "species[1].density=3000",
+                "--allow-large",
+            ])
+            .unwrap();
+            let args = match c.command {
+                Command::Run { args, .. }
+                | Command::Check { args, .. }
+                | Command::Bench { args, .. }
+                | Command::Sweep { args, .. } => args,
+                _ => panic!("{cmd}"),
+            };
+            assert_eq!(args.set, ["time.dt=5e-6", "species[1].density=3000"]);
+            assert!(args.allow_large);
         }
     }
 

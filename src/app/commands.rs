@@ -40,8 +40,8 @@ impl Failure {
 /// Carry out `command`.
 pub fn execute(command: Command) -> Result<(), Failure> {
     match command {
-        Command::Check { scene } => {
-            let (s, warnings) = load(&scene)?;
+        Command::Check { scene, args } => {
+            let (s, warnings) = load(&scene, &args.load_options())?;
             print!("{}", check::report(&s, &warnings));
             Ok(())
         }
@@ -59,6 +59,7 @@ pub fn execute(command: Command) -> Result<(), Failure> {
             cache,
             quiet,
             plan,
+            args,
         } => {
             let out = out.unwrap_or_else(|| default_out(&sweep, "sweep"));
             let threads = threads.unwrap_or((cores() / jobs.max(1)).max(1));
@@ -69,7 +70,11 @@ pub fn execute(command: Command) -> Result<(), Failure> {
                 threads,
                 cache,
                 quiet,
+                sets: args.set.clone(),
+                allow_large: args.allow_large,
             };
+            // a bad sweep file, base scene or --set is bad input (exit 2), found before any run
+            sweep::load_inputs(&sweep, &opts).map_err(report_input)?;
             let rs = sweep::run_sweep(&sweep, &opts).map_err(Failure::error)?;
             if !quiet {
                 eprintln!("sweep: {} cases in {}", rs.len(), out.display());
@@ -97,7 +102,7 @@ pub fn execute(command: Command) -> Result<(), Failure> {
             Ok(())
         }
         Command::ExportLammps { scene, from, out } => {
-            let (s, _) = load(&scene)?;
+            let (s, _) = load(&scene, &scene::LoadOptions::default())?;
             let text =
                 export::lammps_data(&s, &checkpoint::path_of(&from)).map_err(Failure::error)?;
             std::fs::write(&out, text).map_err(Failure::error)
@@ -117,8 +122,9 @@ pub fn execute(command: Command) -> Result<(), Failure> {
             tile_from,
             json,
             ab_prefetch,
+            args,
         } => {
-            let (mut s, _) = load(&scene)?;
+            let (mut s, _) = load(&scene, &args.load_options())?;
             if let Some(src) = &tile_from {
                 s = tile::tiled_scene(&s, src).map_err(Failure::input)?;
             }
@@ -148,8 +154,19 @@ pub fn execute(command: Command) -> Result<(), Failure> {
             resume,
             stop_after_steps,
             from,
+            args,
         } => {
-            let (s, warnings) = load(&scene)?;
+            let mut lo = args.load_options();
+            if let Some(d) = duration {
+                if !(d.is_finite() && d > 0.0) {
+                    return Err(Failure::input(format!(
+                        "--duration must be a positive number of seconds, found {d}"
+                    )));
+                }
+                // validated like the file (the averaging windows must start before it)
+                lo.sets.push(format!("time.duration={d:?}"));
+            }
+            let (s, warnings) = load(&scene, &lo)?;
             if !quiet {
                 for w in &warnings {
                     eprintln!("{w}");
@@ -183,7 +200,11 @@ pub fn execute(command: Command) -> Result<(), Failure> {
                     code: 130,
                     message: Some(format!(
                         "interrupted at step {step} (t = {t:.4} s); checkpoint written.\n\
-                         resume with: granlift run {scene} --resume --out {dir}"
+                         resume with: granlift run {scene}{} --resume --out {dir}",
+                        args.set
+                            .iter()
+                            .map(|a| format!(" --set '{a}'"))
+                            .collect::<String>()
                     )),
                 }),
                 Err(e) => Err(Failure::error(e)),
@@ -192,16 +213,22 @@ pub fn execute(command: Command) -> Result<(), Failure> {
     }
 }
 
-/// Load and validate a scene; a bad scene file is reported with miette (file, line, column,
-/// the offending line, what is allowed) and exits with 2.
-fn load(path: &Path) -> Result<(Scene, Vec<String>), Failure> {
-    scene::load(path).map(|(s, _, w)| (s, w)).map_err(|e| {
-        eprintln!("{:?}", miette::Report::new(e));
-        Failure {
-            code: 2,
-            message: None,
-        }
-    })
+/// Load and validate a scene with the command's `--set` overrides; a bad scene file or
+/// override is reported with miette (file, line, column, the offending line, what is
+/// allowed) and exits with 2.
+fn load(path: &Path, opts: &scene::LoadOptions) -> Result<(Scene, Vec<String>), Failure> {
+    scene::load_with(path, opts)
+        .map(|(s, _, w)| (s, w))
+        .map_err(report_input)
+}
+
+/// Print a scene error with miette; exit status 2.
+fn report_input(e: scene::SceneError) -> Failure {
+    eprintln!("{:?}", miette::Report::new(e));
+    Failure {
+        code: 2,
+        message: None,
+    }
 }
 
 /// `runs/<stem of the input file>` (or `runs/<fallback>`).
@@ -305,6 +332,7 @@ mod tests {
     fn a_missing_scene_file_exits_with_2() {
         let f = execute(Command::Check {
             scene: "no/such/scene.ron".into(),
+            args: Default::default(),
         })
         .unwrap_err();
         assert_eq!(f.code, 2);

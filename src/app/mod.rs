@@ -14,4 +14,5 @@ pub mod run;
 pub mod scene_diff;
 pub mod speed_error;
 pub mod sweep;
+pub mod sweep_check;
 pub mod tile;

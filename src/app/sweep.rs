@@ -13,10 +13,11 @@
 //! one (a checkpoint, no complete summary) continues with `--resume`. Results: `sweep.csv`
 //! (one row per case), `lift_<case>.json`, and the figures (`granlift plot`).
 
+use crate::app::sweep_check;
 use crate::lift::experiment::{LiftResult, evaluate};
 use crate::output::atomic::write_atomic;
 use crate::scene::schema::*;
-use crate::scene::{load, to_ron};
+use crate::scene::{SceneError, load, to_ron};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -106,19 +107,70 @@ pub struct SweepOptions {
     pub threads: usize,
     pub cache: Option<PathBuf>,
     pub quiet: bool,
+    /// `--set` arguments: `sweep.KEY=VALUE` changes the sweep file, any other key the base
+    /// scene (and so every scene derived from it, and their cache hashes).
+    pub sets: Vec<String>,
+    /// `--allow-large`, passed on to every run.
+    pub allow_large: bool,
 }
 
 fn hash_of(scene: &Scene) -> String {
     crate::output::checkpoint::scene_hash(scene)[..16].to_string()
 }
 
-/// Read a sweep file.
+/// Read a sweep file (no overrides, no validation).
 pub fn load_sweep(path: &Path) -> Result<Sweep, String> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| format!("cannot read sweep file {}: {e}", path.display()))?;
-    load::ron_options()
-        .from_str::<Sweep>(&text)
-        .map_err(|e| format!("{}:{}: {}", path.display(), e.span, e.code))
+    load_sweep_with(path, &[]).map_err(|e| format!("{:?}", miette::Report::new(e)))
+}
+
+/// Read a sweep file with `sweep.*` overrides (given without the `sweep.` prefix), its own
+/// numbers validated.
+pub fn load_sweep_with(path: &Path, sets: &[String]) -> Result<Sweep, SceneError> {
+    let text = std::fs::read_to_string(path).map_err(|e| SceneError {
+        message: format!("cannot read sweep file {}: {e}", path.display()),
+        src: None,
+        span: None,
+        label: String::new(),
+        help: None,
+        others: vec![],
+    })?;
+    let p = load::patch(path, text, sets)?;
+    let sw = load::ron_options()
+        .from_str::<Sweep>(&p.src.text)
+        .map_err(|e| load::attribute_parse_error(load::ron_error(&p.src, &e), &p))?;
+    load::report(&p, sweep_check::check_numbers(&sw))?;
+    Ok(sw)
+}
+
+/// The `--set` arguments for the sweep file (`sweep.` stripped) and for the base scene.
+fn split_sets(sets: &[String]) -> (Vec<String>, Vec<String>) {
+    let (sweep, base): (Vec<&String>, Vec<&String>) = sets
+        .iter()
+        .partition(|a| a.trim_start().starts_with("sweep."));
+    (
+        sweep
+            .into_iter()
+            .map(|a| a.trim_start()["sweep.".len()..].to_string())
+            .collect(),
+        base.into_iter().cloned().collect(),
+    )
+}
+
+/// The sweep file and its base scene, both with their overrides and validated, and every
+/// scene the sweep derives from them checked: all the input problems before anything runs.
+pub fn load_inputs(path: &Path, opts: &SweepOptions) -> Result<(Sweep, Scene), SceneError> {
+    let (sweep_sets, base_sets) = split_sets(&opts.sets);
+    let sw = load_sweep_with(path, &sweep_sets)?;
+    let base_path = path.parent().unwrap_or(Path::new(".")).join(&sw.base);
+    let lo = load::LoadOptions {
+        sets: base_sets,
+        allow_large: opts.allow_large,
+    };
+    let (base, _, _) = load::load_with(&base_path, &lo)?;
+    let text = std::fs::read_to_string(path).unwrap_or_default();
+    let p = load::patch(path, text, &sweep_sets)?;
+    load::report(&p, sweep_check::check_scenes(&sw, &base))?;
+    Ok((sw, base))
 }
 
 /// The cases of a sweep.
@@ -288,6 +340,9 @@ fn run_jobs(list: Vec<Job>, opts: &SweepOptions) -> Vec<String> {
                 .arg("--quiet")
                 .arg("--threads")
                 .arg(opts.threads.to_string());
+            if opts.allow_large {
+                cmd.arg("--allow-large");
+            }
             if j.out.join("checkpoint.bin").exists() && j.out.join("thermo.csv").exists() {
                 cmd.arg("--resume");
             } else if let Some(f) = &j.from {
@@ -400,10 +455,8 @@ pub fn write_table(out: &Path, sw: &Sweep, results: &[LiftResult]) -> std::io::R
 
 /// Run (or continue) a sweep.
 pub fn run_sweep(path: &Path, opts: &SweepOptions) -> Result<Vec<LiftResult>, String> {
-    let sw = load_sweep(path)?;
-    let base_path = path.parent().unwrap_or(Path::new(".")).join(&sw.base);
-    let (base, _, _) =
-        load::load(&base_path).map_err(|e| format!("{:?}", miette::Report::new(e)))?;
+    let (sw, base) =
+        load_inputs(path, opts).map_err(|e| format!("{:?}", miette::Report::new(e)))?;
     std::fs::create_dir_all(&opts.out).map_err(|e| e.to_string())?;
     let cache = opts
         .cache

@@ -267,12 +267,18 @@ pub const ASSUMED_THROUGHPUT: [f64; 2] = [1.6e7, 2.7e7];
 const MEMORY_FIXED: f64 = 12e6;
 const MEMORY_PER_PARTICLE: f64 = 800.0;
 
+/// Estimated peak resident memory of a run of `scene` [B] (see [`MEMORY_PER_PARTICLE`]).
+pub fn estimated_memory(scene: &Scene, species: &[SpeciesProps]) -> f64 {
+    let (mobile, _) = counts(scene, species);
+    MEMORY_FIXED + MEMORY_PER_PARTICLE * mobile as f64
+}
+
 /// Compute the numbers of `granlift check`.
 pub fn derive(scene: &Scene) -> Derived {
     let model = resolve(scene);
     let (mobile, glued) = counts(scene, &model.species);
     let steps = model.total_steps;
-    let memory_bytes = MEMORY_FIXED + MEMORY_PER_PARTICLE * mobile as f64;
+    let memory_bytes = estimated_memory(scene, &model.species);
     let particle_steps = mobile.max(1) as f64 * steps as f64;
     Derived {
         mobile,

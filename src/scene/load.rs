@@ -4,6 +4,8 @@
 //! expected and what is allowed. Nothing here panics on bad input.
 
 use super::locate::locate;
+use super::memory;
+use super::overrides::{self, Override, Patch};
 use super::schema::Scene;
 use super::validate::{Issue, Severity, validate};
 use miette::{Diagnostic, NamedSource, SourceSpan};
@@ -59,12 +61,29 @@ pub fn parse(src: &SceneSource) -> Result<Scene, SceneError> {
         .map_err(|e| ron_error(src, &e))
 }
 
+/// What a command adds to a scene file: `--set` overrides and the memory override.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct LoadOptions {
+    /// `key=value` arguments of `--set`, applied in order.
+    pub sets: Vec<String>,
+    /// Skip the check of the estimated memory against the machine's (`--allow-large`).
+    pub allow_large: bool,
+}
+
 /// Read, parse and validate a scene file. Warnings are returned beside the scene.
 pub fn load(path: &Path) -> Result<(Scene, SceneSource, Vec<String>), SceneError> {
+    load_with(path, &LoadOptions::default())
+}
+
+/// [`load`] with `--set` overrides and `--allow-large`.
+pub fn load_with(
+    path: &Path,
+    opts: &LoadOptions,
+) -> Result<(Scene, SceneSource, Vec<String>), SceneError> {
     let text = std::fs::read_to_string(path).map_err(|e| {
         SceneError::plain(format!("cannot read scene file {}: {e}", path.display()))
     })?;
-    load_text(path, text)
+    load_text_with(path, text, opts)
 }
 
 /// Parse and validate scene text that came from `path`.
@@ -72,17 +91,61 @@ pub fn load_text(
     path: &Path,
     text: String,
 ) -> Result<(Scene, SceneSource, Vec<String>), SceneError> {
-    let src = SceneSource {
-        path: path.to_path_buf(),
-        text,
-    };
-    let scene = parse(&src)?;
-    let issues = validate(&scene);
+    load_text_with(path, text, &LoadOptions::default())
+}
+
+/// A file's text with the `--set` overrides applied, and where each landed.
+pub struct Patched {
+    pub src: SceneSource,
+    pub overrides: Vec<Override>,
+    pub patches: Vec<Patch>,
+}
+
+/// Apply `sets` to `text`; an unreadable argument or a key that leads nowhere is an error
+/// naming the argument.
+pub fn patch(path: &Path, text: String, sets: &[String]) -> Result<Patched, SceneError> {
+    let mut overrides = vec![];
+    for a in sets {
+        overrides.push(overrides::parse(a).map_err(|m| set_error(a, &m, None))?);
+    }
+    let (text, patches) = overrides::apply(&text, &overrides)
+        .map_err(|(k, m)| set_error(&overrides[k].arg, &m, None))?;
+    Ok(Patched {
+        src: SceneSource {
+            path: path.to_path_buf(),
+            text,
+        },
+        overrides,
+        patches,
+    })
+}
+
+/// Parse and validate scene text that came from `path`, with `--set` overrides.
+pub fn load_text_with(
+    path: &Path,
+    text: String,
+    opts: &LoadOptions,
+) -> Result<(Scene, SceneSource, Vec<String>), SceneError> {
+    let p = patch(path, text, &opts.sets)?;
+    let scene = parse(&p.src).map_err(|e| attribute_parse_error(e, &p))?;
+    let mut issues = validate(&scene);
+    if !issues.iter().any(|i| i.severity == Severity::Error)
+        && let Some(i) = memory::check(&scene, memory::machine_bytes(), opts.allow_large)
+    {
+        issues.push(i);
+    }
+    let warnings = report(&p, issues)?;
+    Ok((scene, p.src, warnings))
+}
+
+/// The errors among `issues` as one spanned error (the first, the others related), or the
+/// rendered warnings.
+pub fn report(p: &Patched, issues: Vec<Issue>) -> Result<Vec<String>, SceneError> {
     let (errors, warnings): (Vec<Issue>, Vec<Issue>) = issues
         .into_iter()
         .partition(|i| i.severity == Severity::Error);
     if !errors.is_empty() {
-        let mut rendered: Vec<SceneError> = errors.iter().map(|i| issue_error(&src, i)).collect();
+        let mut rendered: Vec<SceneError> = errors.iter().map(|i| issue_error(p, i)).collect();
         let mut first = rendered.remove(0);
         if !rendered.is_empty() {
             first.message = format!(
@@ -94,8 +157,59 @@ pub fn load_text(
         first.others = rendered;
         return Err(first);
     }
-    let warnings = warnings.iter().map(|w| render_warning(&src, w)).collect();
-    Ok((scene, src, warnings))
+    Ok(warnings.iter().map(|w| render_warning(&p.src, w)).collect())
+}
+
+/// An error about a `--set` argument, shown with the argument as its source.
+fn set_error(arg: &str, message: &str, help: Option<String>) -> SceneError {
+    let eq = arg.find('=').map_or(0, |e| e + 1);
+    SceneError {
+        message: format!("--set {arg}: {message}"),
+        src: Some(NamedSource::new("--set", arg.to_string())),
+        span: Some(SourceSpan::new(eq.into(), (arg.len() - eq).max(1))),
+        label: message.to_string(),
+        help,
+        others: vec![],
+    }
+}
+
+/// The override (if any) an error at bytes `span` of the patched text, or about field
+/// `path`, came from.
+fn override_of(p: &Patched, span: Option<(usize, usize)>, path: Option<&str>) -> Option<usize> {
+    if let Some(path) = path {
+        // the issue's field is the override's key, lies inside it or contains it
+        let hit = p.overrides.iter().rposition(|o| {
+            path == o.key
+                || path.starts_with(&format!("{}.", o.key))
+                || path.starts_with(&format!("{}[", o.key))
+        });
+        if hit.is_some() {
+            return hit;
+        }
+    }
+    span.and_then(|(s, e)| overrides::origin(&p.patches, s, e))
+}
+
+/// A parse error inside a patched region is the `--set` argument's.
+pub fn attribute_parse_error(e: SceneError, p: &Patched) -> SceneError {
+    // the parser may point just before a value (at the `:` or the blank after it)
+    let span = e.span.map(|s| {
+        let skip = p.src.text[s.offset().min(p.src.text.len())..]
+            .find(|c: char| !(c.is_whitespace() || c == ':'))
+            .unwrap_or(0);
+        (s.offset() + skip, s.offset() + skip + s.len())
+    });
+    let Some(k) = override_of(p, span, None) else {
+        return e;
+    };
+    // drop the `path:line:col: ` prefix of the file
+    let what = e
+        .message
+        .strip_prefix(&p.src.path.display().to_string())
+        .and_then(|r| r.splitn(4, ':').nth(3))
+        .map(|r| r.trim_start().to_string())
+        .unwrap_or(e.message.clone());
+    set_error(&p.overrides[k].arg, &what, e.help)
 }
 
 fn named(src: &SceneSource) -> NamedSource<String> {
@@ -141,7 +255,7 @@ fn suggest(found: &str, expected: &[&str]) -> Option<String> {
         .map(|(_, e)| e.to_string())
 }
 
-fn ron_error(src: &SceneSource, e: &ron::error::SpannedError) -> SceneError {
+pub fn ron_error(src: &SceneSource, e: &ron::error::SpannedError) -> SceneError {
     use ron::error::Error as E;
     let start = offset_of(&src.text, e.span.start.line, e.span.start.col);
     let end = offset_of(&src.text, e.span.end.line, e.span.end.col).max(start);
@@ -231,8 +345,21 @@ fn issue_span(src: &SceneSource, issue: &Issue) -> Option<(usize, usize)> {
     locate(&src.text, &path)
 }
 
-fn issue_error(src: &SceneSource, issue: &Issue) -> SceneError {
+/// A validation issue as a spanned error: at its field in the file, or at the `--set`
+/// argument that gave the field its value.
+pub fn issue_error(p: &Patched, issue: &Issue) -> SceneError {
+    let src = &p.src;
     let span = issue_span(src, issue);
+    let key = issue.path.join(".");
+    if let Some(k) = override_of(p, span, Some(&key)) {
+        let mut e = set_error(
+            &p.overrides[k].arg,
+            &format!("{key}: {}", issue.message),
+            issue.help.clone(),
+        );
+        e.label = issue.message.clone();
+        return e;
+    }
     let at = match span {
         Some((s, _)) => {
             let (l, c) = line_col(&src.text, s);
@@ -241,7 +368,7 @@ fn issue_error(src: &SceneSource, issue: &Issue) -> SceneError {
         None => src.path.display().to_string(),
     };
     SceneError {
-        message: format!("{at}: {}: {}", issue.path.join("."), issue.message),
+        message: format!("{at}: {key}: {}", issue.message),
         src: Some(named(src)),
         span: span.map(|(s, e)| SourceSpan::new(s.into(), (e - s).max(1))),
         label: issue.message.clone(),

@@ -43,7 +43,9 @@ pub fn locate(text: &str, path: &[&str]) -> Option<(usize, usize)> {
     found.map(|(s, e)| (s, trim_end(&masked, s, e)))
 }
 
-fn mask(b: &[u8]) -> Vec<u8> {
+/// The text with comments and string contents blanked (same length, newlines kept), so a
+/// lexical search sees only the RON structure.
+pub(crate) fn mask(b: &[u8]) -> Vec<u8> {
     let mut out = b.to_vec();
     let mut i = 0;
     while i < b.len() {
@@ -136,14 +138,14 @@ fn value_end(m: &[u8], s: usize, hi: usize) -> usize {
 
 /// The `n`-th element of a list `[a, b, ...]` spanning `[s, e)`.
 fn nth_element(m: &[u8], s: usize, e: usize, n: usize) -> Option<(usize, usize)> {
-    if s >= e || m[s] != b'[' {
+    if s >= e || !(m[s] == b'[' || m[s] == b'(') {
         return None;
     }
     let mut i = s + 1;
     let mut k = 0;
     loop {
         i = skip_ws(m, i);
-        if i >= e || m[i] == b']' {
+        if i >= e || m[i] == b']' || m[i] == b')' {
             return None;
         }
         let end = value_end(m, i, e);

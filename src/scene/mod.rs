@@ -2,13 +2,17 @@
 //! numbers the engine runs on.
 
 pub mod derived;
+pub mod finite;
+pub mod limits;
 pub mod load;
 pub mod locate;
+pub mod memory;
+pub mod overrides;
 pub mod resolve;
 pub mod schema;
 pub mod validate;
 
-pub use load::{SceneError, SceneSource, load, load_text};
+pub use load::{LoadOptions, SceneError, SceneSource, load, load_text, load_text_with, load_with};
 pub use resolve::{Model, resolve};
 pub use schema::*;
 

@@ -2,7 +2,8 @@
 //! Each issue carries the path of the offending field (to point at its line), what is wrong
 //! and, where there is one, the fix.
 
-use super::derived::{V_REF, estimated_h_c, pair_types};
+use super::derived::{V_REF, base_top, estimated_h_c, pair_types};
+use super::limits::*;
 use super::resolve::{resolve, species_table};
 use super::schema::*;
 
@@ -42,28 +43,79 @@ impl Checker {
     fn warn(&mut self, path: &[&str], message: impl Into<String>, help: impl Into<Option<String>>) {
         self.push(Severity::Warning, path, message.into(), help.into());
     }
-    /// `v` must be finite and > 0.
+    /// `v` must be finite and > 0, at most `hi`.
     fn positive(&mut self, path: &[&str], v: f64, what: &str) -> bool {
-        if !(v.is_finite() && v > 0.0) {
+        self.positive_max(path, v, what, MAX_ANY, "")
+    }
+    fn positive_max(
+        &mut self,
+        path: &[&str],
+        v: f64,
+        what: &str,
+        hi: f64,
+        unit: &'static str,
+    ) -> bool {
+        let r = Range::positive(hi, unit);
+        if !r.contains(v) {
+            let v = Num(v);
             self.err(
                 path,
-                format!("{what} must be a positive number, found {v}"),
+                format!("{what} must be a positive number, found {v}; allowed: {r}"),
                 None,
             );
             return false;
         }
         true
     }
-    fn non_negative(&mut self, path: &[&str], v: f64, what: &str) -> bool {
-        if !(v.is_finite() && v >= 0.0) {
+    fn non_negative_max(
+        &mut self,
+        path: &[&str],
+        v: f64,
+        what: &str,
+        hi: f64,
+        unit: &'static str,
+    ) -> bool {
+        let r = Range::non_negative(hi, unit);
+        if !r.contains(v) {
+            let v = Num(v);
             self.err(
                 path,
-                format!("{what} must be zero or positive, found {v}"),
+                format!("{what} must be zero or positive, found {v}; allowed: {r}"),
                 None,
             );
             return false;
         }
         true
+    }
+    /// `v` must lie in `r`.
+    fn within(&mut self, path: &[&str], v: f64, what: &str, r: Range) -> bool {
+        if !r.contains(v) {
+            let v = Num(v);
+            self.err(path, format!("{what} must be in {r}, found {v}"), None);
+            return false;
+        }
+        true
+    }
+    /// A cadence [steps] must be at least 1.
+    fn cadence(&mut self, path: &[&str], v: u64) {
+        if v == 0 {
+            self.err(
+                path,
+                "a cadence must be at least 1 step, found 0; allowed: 1 or more steps",
+                None,
+            );
+        }
+    }
+    /// The start of an averaging window [s]: in [0, duration).
+    fn start(&mut self, path: &[&str], v: Option<f64>, duration: f64) {
+        if let Some(t) = v {
+            self.within(
+                path,
+                t,
+                "the start of the averaging window [s]",
+                Range::half_open(0.0, duration, "s (the run's duration)"),
+            );
+        }
     }
     fn species_exists(&mut self, scene: &Scene, path: &[&str], name: &str) -> Option<usize> {
         let i = scene.species.iter().position(|s| s.name == name);
@@ -112,27 +164,28 @@ fn check_basic(scene: &Scene, c: &mut Checker) {
             Some("give the scene a short name".into()),
         );
     }
-    c.positive(
+    c.positive_max(
         &["domain", "lx"],
         scene.domain.lx,
         "the periodic length l_x [m]",
+        MAX_LENGTH,
+        "m",
     );
-    c.positive(
+    c.positive_max(
         &["domain", "lz"],
         scene.domain.lz,
         "the periodic length l_z [m]",
+        MAX_LENGTH,
+        "m",
     );
-    c.non_negative(&["gravity", "g"], scene.gravity.g, "|g| [m/s²]");
-    if !(scene.gravity.theta_deg.is_finite() && scene.gravity.theta_deg.abs() <= 90.0) {
-        c.err(
-            &["gravity", "theta_deg"],
-            format!(
-                "the inclination must be within ±90°, found {}",
-                scene.gravity.theta_deg
-            ),
-            None,
-        );
-    }
+    c.non_negative_max(
+        &["gravity", "g"],
+        scene.gravity.g,
+        "|g| [m/s²]",
+        MAX_G,
+        "m/s²",
+    );
+    check_angle(c, &["gravity", "theta_deg"], scene.gravity.theta_deg);
     if scene.species.is_empty() {
         c.err(
             &["species"],
@@ -145,15 +198,19 @@ fn check_basic(scene: &Scene, c: &mut Checker) {
     }
     for (i, s) in scene.species.iter().enumerate() {
         let key = format!("species[{i}]");
-        c.positive(
+        c.positive_max(
             &[&key, "diameter"],
             s.diameter,
             &format!("the diameter of species \"{}\" [m]", s.name),
+            MAX_DIAMETER,
+            "m",
         );
-        c.positive(
+        c.positive_max(
             &[&key, "density"],
             s.density,
             &format!("the density of species \"{}\" [kg/m³]", s.name),
+            MAX_DENSITY,
+            "kg/m³",
         );
         if scene.species[..i].iter().any(|o| o.name == s.name) {
             c.err(
@@ -165,24 +222,28 @@ fn check_basic(scene: &Scene, c: &mut Checker) {
     }
     match scene.contact.normal {
         NormalModel::Hertz { k_n } | NormalModel::Hooke { k_n } => {
-            c.positive(
+            c.positive_max(
                 &["contact", "normal", "k_n"],
                 k_n,
                 "the normal stiffness k_n [N/m]",
+                MAX_STIFFNESS,
+                "N/m",
             );
         }
     }
     match scene.contact.damping {
         DampingModel::Eq8 { gamma_n } => {
-            c.non_negative(
+            c.non_negative_max(
                 &["contact", "damping", "gamma_n"],
                 gamma_n,
                 "the normal damping γ_n [(N/m)^(1/2)]",
+                MAX_DAMPING,
+                "(N/m)^(1/2)",
             );
         }
         DampingModel::Restitution { e } => {
             if !(e > 0.0 && e <= 1.0) {
-                c.err(&["contact", "damping", "e"], format!("the restitution e must be in (0, 1], found {e}"),
+                c.err(&["contact", "damping", "e"], format!("the restitution e must be in (0, 1], found {}", Num(e)),
                     Some("e = 1 is elastic; for no damping at all you may also write `damping: Undamped`".into()));
             }
         }
@@ -190,28 +251,36 @@ fn check_basic(scene: &Scene, c: &mut Checker) {
     }
     match scene.contact.tangential {
         TangentialModel::Eq9History { k_t, gamma_t, mu } => {
-            c.non_negative(
+            c.non_negative_max(
                 &["contact", "tangential", "k_t"],
                 k_t,
                 "the tangential stiffness k_t [N/m]",
+                MAX_STIFFNESS,
+                "N/m",
             );
-            c.non_negative(
+            c.non_negative_max(
                 &["contact", "tangential", "gamma_t"],
                 gamma_t,
                 "the tangential damping γ_t",
+                MAX_DAMPING,
+                "(N/m)^(1/2)",
             );
             check_mu(c, mu);
         }
         TangentialModel::LinearHistory { k_t, eta_t, mu } => {
-            c.non_negative(
+            c.non_negative_max(
                 &["contact", "tangential", "k_t"],
                 k_t,
                 "the tangential stiffness k_t [N/m]",
+                MAX_STIFFNESS,
+                "N/m",
             );
-            c.non_negative(
+            c.non_negative_max(
                 &["contact", "tangential", "eta_t"],
                 eta_t,
                 "the tangential dashpot η_t [kg/s]",
+                MAX_DAMPING,
+                "kg/s",
             );
             check_mu(c, mu);
         }
@@ -227,18 +296,27 @@ fn check_basic(scene: &Scene, c: &mut Checker) {
             );
         }
         let p = &b.packing;
-        if !(p.jitter_d.is_finite() && p.jitter_d >= 0.0) {
+        if !Range::closed(0.0, 1.0, "").contains(p.jitter_d) {
             c.err(
                 &["bed", "packing", "jitter_d"],
-                format!("the jitter must be ≥ 0, found {}", p.jitter_d),
+                format!(
+                    "the jitter must be ≥ 0, found {}; allowed: [0, 1] diameters",
+                    Num(p.jitter_d)
+                ),
                 None,
             );
-        } else if !(p.spacing_d.is_finite() && p.spacing_d > 1.0 + 2.0 * p.jitter_d) {
+        } else if !(p.spacing_d.is_finite()
+            && p.spacing_d > 1.0 + 2.0 * p.jitter_d
+            && p.spacing_d <= 10.0)
+        {
             c.err(
                 &["bed", "packing", "spacing_d"],
                 format!(
-                    "lattice spacing {} d with jitter ±{} d lets particles overlap",
-                    p.spacing_d, p.jitter_d
+                    "lattice spacing {} d with jitter ±{} d lets particles overlap or is not a \
+                     number in range; allowed: ({}, 10] diameters",
+                    p.spacing_d,
+                    p.jitter_d,
+                    1.0 + 2.0 * p.jitter_d
                 ),
                 Some(format!(
                     "use spacing_d > 1 + 2 jitter_d = {}",
@@ -246,44 +324,34 @@ fn check_basic(scene: &Scene, c: &mut Checker) {
                 )),
             );
         }
-        c.non_negative(
+        c.non_negative_max(
             &["bed", "packing", "speed"],
             p.speed,
             "the initial random speed [m/s]",
+            MAX_SPEED,
+            "m/s",
         );
         if let Some(g) = p.gap {
-            c.non_negative(
+            c.non_negative_max(
                 &["bed", "packing", "gap"],
                 g,
                 "the gap below the lattice [m]",
+                MAX_LENGTH,
+                "m",
             );
         }
     }
     for (i, p) in scene.particles.iter().enumerate() {
         let key = format!("particles[{i}]");
         c.species_exists(scene, &[&key, "species"], &p.species);
-        let all = [
-            p.position.0,
-            p.position.1,
-            p.position.2,
-            p.velocity.0,
-            p.velocity.1,
-            p.velocity.2,
-            p.omega.0,
-            p.omega.1,
-            p.omega.2,
-        ];
-        if all.iter().any(|v| !v.is_finite()) {
-            c.err(
-                &[&key],
-                "position, velocity and omega must be finite numbers",
-                None,
-            );
-        }
+        vector(c, &key, "position", p.position, MAX_LENGTH, "m");
+        vector(c, &key, "velocity", p.velocity, MAX_SPEED, "m/s");
+        vector(c, &key, "omega", p.omega, MAX_OMEGA, "rad/s");
     }
     for (i, g) in scene.glued.iter().enumerate() {
         let key = format!("glued[{i}]");
         c.species_exists(scene, &[&key, "species"], &g.species);
+        vector(c, &key, "position", g.position, MAX_LENGTH, "m");
     }
     if let Some(b) = &scene.base {
         c.species_exists(scene, &["base", "species"], &b.species);
@@ -292,7 +360,7 @@ fn check_basic(scene: &Scene, c: &mut Checker) {
                 &["base", "coverage"],
                 format!(
                     "the base coverage must be in (0, 0.54], found {}",
-                    b.coverage
+                    Num(b.coverage)
                 ),
                 Some(
                     "random sequential addition of discs jams at 0.547; 0.4–0.5 gives a rough base"
@@ -300,52 +368,129 @@ fn check_basic(scene: &Scene, c: &mut Checker) {
                 ),
             );
         }
+        c.within(
+            &["base", "plate_y"],
+            b.plate_y,
+            "the plate height [m]",
+            Range::closed(-MAX_LENGTH, MAX_LENGTH, "m"),
+        );
+    }
+    for (i, w) in scene.walls.iter().enumerate() {
+        c.within(
+            &[&format!("walls[{i}]"), "y"],
+            w.y,
+            "the wall height [m]",
+            Range::closed(-MAX_LENGTH, MAX_LENGTH, "m"),
+        );
     }
     if let Some(intr) = &scene.intruder {
-        c.positive(
+        c.positive_max(
             &["intruder", "diameter"],
             intr.diameter,
             "the intruder diameter d_I [m]",
+            MAX_DIAMETER,
+            "m",
         );
-        c.positive(
+        c.positive_max(
             &["intruder", "density"],
             intr.density,
             "the intruder density ρ_I [kg/m³]",
+            MAX_DENSITY,
+            "kg/m³",
         );
-        c.non_negative(
+        c.non_negative_max(
             &["intruder", "k_s"],
             intr.k_s,
             "the tether stiffness k_s [N/m]",
+            MAX_STIFFNESS,
+            "N/m",
         );
-        if !intr.y0.is_finite() {
-            c.err(&["intruder", "y0"], "y0 must be a finite height [m]", None);
+        if !Range::closed(-MAX_LENGTH, MAX_LENGTH, "").contains(intr.y0) {
+            c.err(
+                &["intruder", "y0"],
+                format!(
+                    "y0 must be a finite height [m], found {}; allowed: [{}, {}] m",
+                    Num(intr.y0),
+                    -MAX_LENGTH,
+                    MAX_LENGTH
+                ),
+                None,
+            );
+        }
+        for (k, v, l) in [
+            ("x", intr.x, scene.domain.lx),
+            ("z", intr.z, scene.domain.lz),
+        ] {
+            if let Some(v) = v {
+                c.within(
+                    &["intruder", k],
+                    v,
+                    &format!("the intruder's initial {k} [m]"),
+                    Range::half_open(0.0, l.max(0.0), "m (inside the periodic box)"),
+                );
+            }
         }
     }
-    c.positive(&["time", "dt"], scene.time.dt, "the time step dt [s]");
-    c.positive(
+    let t = &scene.time;
+    let dt_ok = c.positive_max(&["time", "dt"], t.dt, "the time step dt [s]", 1.0, "s");
+    let dur_ok = c.positive_max(
         &["time", "duration"],
-        scene.time.duration,
+        t.duration,
         "the duration [s]",
+        MAX_ANY,
+        "s",
     );
-    if let Some(s) = &scene.time.settle {
-        c.non_negative(
+    if dt_ok && dur_ok {
+        let steps = t.duration / t.dt;
+        if t.dt > t.duration {
+            c.err(
+                &["time", "dt"],
+                format!(
+                    "the time step dt = {} s is longer than the run ({} s); allowed: dt ≤ duration",
+                    t.dt, t.duration
+                ),
+                None,
+            );
+        } else if steps > MAX_STEPS {
+            c.err(
+                &["time", "duration"],
+                format!(
+                    "a duration of {} s at dt = {} s is {steps:.3e} steps; allowed: at most \
+                     {MAX_STEPS:e} steps",
+                    t.duration, t.dt
+                ),
+                None,
+            );
+        }
+    }
+    if let Some(s) = &t.settle {
+        c.non_negative_max(
             &["time", "settle", "duration"],
             s.duration,
             "the settling time [s]",
+            MAX_ANY,
+            "s",
         );
-        if s.duration >= scene.time.duration {
+        check_angle(c, &["time", "settle", "theta_deg"], s.theta_deg);
+        if s.duration >= t.duration {
             c.warn(
                 &["time", "settle", "duration"],
                 format!(
                     "the settling phase ({} s) covers the whole run ({} s)",
-                    s.duration, scene.time.duration
+                    s.duration, t.duration
                 ),
                 None,
             );
         }
     }
     if let Some(skin) = scene.neighbour.skin {
-        c.positive(&["neighbour", "skin"], skin, "the Verlet skin [m]");
+        c.positive_max(
+            &["neighbour", "skin"],
+            skin,
+            "the Verlet skin [m]",
+            MAX_LENGTH,
+            "m",
+        );
     }
     if scene.neighbour.block < 64 {
         c.err(
@@ -358,39 +503,99 @@ fn check_basic(scene: &Scene, c: &mut Checker) {
         );
     }
     let o = &scene.output;
-    for (k, v) in [
-        ("thermo_every", o.thermo_every),
-        ("tether_every", o.tether_every),
-    ] {
-        if v == 0 {
-            c.err(&["output", k], "a cadence must be at least 1 step", None);
-        }
-    }
-    if o.profiles.every == 0 {
-        c.err(
-            &["output", "profiles", "every"],
-            "a cadence must be at least 1 step",
-            None,
-        );
-    }
+    c.cadence(&["output", "thermo_every"], o.thermo_every);
+    c.cadence(&["output", "tether_every"], o.tether_every);
+    c.cadence(&["output", "profiles", "every"], o.profiles.every);
     if let Some(b) = o.profiles.bin {
-        c.positive(&["output", "profiles", "bin"], b, "the slab width [m]");
-    }
-    if let Some(f) = &o.frames
-        && f.every == 0
-    {
-        c.err(
-            &["output", "frames", "every"],
-            "a cadence must be at least 1 step",
-            None,
+        c.positive_max(
+            &["output", "profiles", "bin"],
+            b,
+            "the slab width [m]",
+            MAX_LENGTH,
+            "m",
         );
     }
-    if !(o.checkpoint_wall_s > 0.0) {
+    c.start(
+        &["output", "profiles", "start"],
+        o.profiles.start,
+        t.duration,
+    );
+    if let Some(f) = &o.frames {
+        c.cadence(&["output", "frames", "every"], f.every);
+    }
+    if !Range::positive(MAX_WALL_S, "").contains(o.checkpoint_wall_s) {
         c.err(
             &["output", "checkpoint_wall_s"],
-            "the checkpoint interval must be positive [s]",
+            format!(
+                "the checkpoint interval must be positive [s], found {}; allowed: (0, {MAX_WALL_S:e}] s",
+                Num(o.checkpoint_wall_s)
+            ),
             None,
         );
+    }
+    let pr = &scene.probes;
+    if let Some(p) = &pr.profiles {
+        c.start(&["probes", "profiles", "start"], p.start, t.duration);
+        if let Some(w) = p.w {
+            c.positive_max(
+                &["probes", "profiles", "w"],
+                w,
+                "the CG radius w [m]",
+                MAX_LENGTH,
+                "m",
+            );
+        }
+    }
+    if let Some(p) = &pr.point {
+        c.start(&["probes", "point", "start"], p.start, t.duration);
+        for (i, d) in p.reference_diameters.iter().enumerate() {
+            c.positive_max(
+                &["probes", "point", &format!("reference_diameters[{i}]")],
+                *d,
+                "a reference intruder diameter d_I [m]",
+                MAX_DIAMETER,
+                "m",
+            );
+        }
+        if let Some(y) = p.y {
+            c.within(
+                &["probes", "point", "y"],
+                y,
+                "the probe height [m]",
+                Range::closed(-MAX_LENGTH, MAX_LENGTH, "m"),
+            );
+        }
+        c.within(
+            &["probes", "point", "histogram_bin_pa"],
+            p.histogram_bin_pa,
+            "the histogram bin [Pa]",
+            Range::closed(HIST_BIN_PA.0, HIST_BIN_PA.1, "Pa"),
+        );
+    }
+    if let Some(s) = &pr.w_study {
+        c.start(&["probes", "w_study", "start"], s.start, t.duration);
+        c.within(
+            &["probes", "w_study", "y"],
+            s.y,
+            "the w-study height [m]",
+            Range::closed(-MAX_LENGTH, MAX_LENGTH, "m"),
+        );
+        if s.w_d.is_empty() {
+            c.err(
+                &["probes", "w_study", "w_d"],
+                "the w study lists no CG radius",
+                None,
+            );
+        }
+        for (i, w) in s.w_d.iter().enumerate() {
+            c.positive_max(
+                &["probes", "w_study", &format!("w_d[{i}]")],
+                *w,
+                "a CG radius in bed diameters",
+                MAX_LENGTH,
+                "d_p",
+            );
+        }
     }
     let w = &scene.watchdog;
     if !(w.max_overlap_d > 0.0 && w.max_overlap_d < 1.0) {
@@ -398,18 +603,12 @@ fn check_basic(scene: &Scene, c: &mut Checker) {
             &["watchdog", "max_overlap_d"],
             format!(
                 "the overlap bound must be in (0, 1) diameters, found {}",
-                w.max_overlap_d
+                Num(w.max_overlap_d)
             ),
             None,
         );
     }
-    if w.every == 0 {
-        c.err(
-            &["watchdog", "every"],
-            "a cadence must be at least 1 step",
-            None,
-        );
-    }
+    c.cadence(&["watchdog", "every"], w.every);
     if scene.bed.is_none() && scene.particles.is_empty() && scene.intruder.is_none() {
         c.err(
             &["name"],
@@ -417,13 +616,68 @@ fn check_basic(scene: &Scene, c: &mut Checker) {
             Some("add a `bed`, `particles` or an `intruder`".into()),
         );
     }
+    // the catch-all: any float not covered above (or added to the schema later)
+    let flagged: Vec<String> = c.issues.iter().map(|i| i.path.join(".")).collect();
+    for (path, v) in super::finite::floats(scene) {
+        let p = path.join(".");
+        if v.is_finite() && v.abs() <= MAX_ANY {
+            continue;
+        }
+        let v = Num(v);
+        if flagged
+            .iter()
+            .any(|f| p == *f || p.starts_with(&format!("{f}.")))
+        {
+            continue;
+        }
+        let parts: Vec<&str> = path.iter().map(String::as_str).collect();
+        c.err(
+            &parts,
+            format!("every number must be finite and at most {MAX_ANY:e} in magnitude, found {v}"),
+            None,
+        );
+    }
+}
+
+/// An inclination [°] within ±90°.
+fn check_angle(c: &mut Checker, path: &[&str], v: f64) {
+    if !(v.is_finite() && v.abs() <= 90.0) {
+        let v = Num(v);
+        c.err(
+            path,
+            format!("the inclination must be within ±90°, found {v}; allowed: [-90, 90] °"),
+            None,
+        );
+    }
+}
+
+/// Each component of a vector field finite and within ±`max`.
+fn vector(
+    c: &mut Checker,
+    key: &str,
+    field: &str,
+    v: (f64, f64, f64),
+    max: f64,
+    unit: &'static str,
+) {
+    for (i, x) in [v.0, v.1, v.2].into_iter().enumerate() {
+        c.within(
+            &[key, &format!("{field}[{i}]")],
+            x,
+            &format!("component {i} of `{field}`"),
+            Range::closed(-max, max, unit),
+        );
+    }
 }
 
 fn check_mu(c: &mut Checker, mu: f64) {
-    if !(mu.is_finite() && mu >= 0.0) {
+    if !Range::non_negative(MAX_MU, "").contains(mu) {
         c.err(
             &["contact", "tangential", "mu"],
-            format!("the friction coefficient μ must be ≥ 0, found {mu}"),
+            format!(
+                "the friction coefficient μ must be ≥ 0, found {}; allowed: [0, {MAX_MU}]",
+                Num(mu)
+            ),
             Some("use `tangential: Frictionless` for no friction".into()),
         );
     }
@@ -457,6 +711,34 @@ fn check_fit(scene: &Scene, c: &mut Checker) {
                 Some("enlarge the box or reduce the skin".into()));
         }
     }
+    // the grid is allocated whole: bound its columns (a huge box against small particles)
+    let columns = (scene.domain.lx / cell).floor() * (scene.domain.lz / cell).floor();
+    if columns > MAX_COLUMNS {
+        c.err(
+            &["domain", "lx"],
+            format!(
+                "the {} × {} m box holds {columns:.3e} neighbour-cell columns of {cell:.4} m \
+                 (d + skin); allowed: at most {MAX_COLUMNS:e} (l_x l_z ≤ {:.3e} m²)",
+                scene.domain.lx,
+                scene.domain.lz,
+                MAX_COLUMNS * cell * cell
+            ),
+            Some("a box this size needs more memory than any machine; check the units".into()),
+        );
+    }
+    if let Some(b) = scene.output.profiles.bin
+        && b < MIN_BIN_D * model.d_ref
+    {
+        c.err(
+            &["output", "profiles", "bin"],
+            format!(
+                "a slab width of {b} m is below {MIN_BIN_D} bed diameters; allowed: [{:.3e}, {MAX_LENGTH}] m",
+                MIN_BIN_D * model.d_ref
+            ),
+            None,
+        );
+    }
+    check_heights(scene, &species, c);
     if let Some(b) = &scene.bed
         && let Some(i) = scene.species.iter().position(|s| s.name == b.species)
     {
@@ -480,7 +762,7 @@ fn check_fit(scene: &Scene, c: &mut Checker) {
             c.err(&["intruder", "diameter"], format!("an intruder of {} m does not fit in the periodic box: it would touch its own images (r_I + r_p + skin = {reach:.4} m ≥ half the box, {half:.4} m)", intr.diameter),
                 Some(format!("use d_I < {:.4} m or a wider box", 2.0 * (half - 0.5 * model.d_ref - skin))));
         }
-        let floor = super::derived::base_top(scene, &species);
+        let floor = base_top(scene, &species);
         if intr.y0 - 0.5 * intr.diameter < floor {
             c.err(
                 &["intruder", "y0"],
@@ -514,6 +796,16 @@ fn check_fit(scene: &Scene, c: &mut Checker) {
         if let Some(w) = p.w {
             check_w(c, &["probes", "profiles", "w"], w);
         }
+        if p.centres > MAX_CENTRES {
+            c.err(
+                &["probes", "profiles", "centres"],
+                format!(
+                    "{} centres per direction; allowed: [1, {MAX_CENTRES}]",
+                    p.centres
+                ),
+                None,
+            );
+        }
         if p.every == 0 || p.centres == 0 {
             c.err(
                 &["probes", "profiles"],
@@ -539,19 +831,87 @@ fn check_fit(scene: &Scene, c: &mut Checker) {
             Some(i) => vec![i.diameter],
             None => p.reference_diameters.clone(),
         };
-        for d in diams {
-            check_w(c, &["probes", "point"], 0.5 * d + dp);
+        for (i, d) in diams.into_iter().enumerate() {
+            let key = format!("reference_diameters[{i}]");
+            let path: &[&str] = if scene.intruder.is_some() {
+                &["intruder", "diameter"]
+            } else {
+                &["probes", "point", &key]
+            };
+            check_w(c, path, 0.5 * d + dp);
         }
     }
     if let Some(s) = &scene.probes.w_study {
-        for w in &s.w_d {
-            check_w(c, &["probes", "w_study", "w_d"], w * dp);
+        for (i, w) in s.w_d.iter().enumerate() {
+            check_w(c, &["probes", "w_study", &format!("w_d[{i}]")], w * dp);
+        }
+        if s.centres > MAX_CENTRES {
+            c.err(
+                &["probes", "w_study", "centres"],
+                format!(
+                    "{} centres per direction; allowed: [1, {MAX_CENTRES}]",
+                    s.centres
+                ),
+                None,
+            );
         }
         if s.every == 0 || s.centres == 0 {
             c.err(
                 &["probes", "w_study"],
                 "`every` and `centres` must be at least 1",
                 None,
+            );
+        }
+    }
+}
+
+/// The probe heights inside the bed's vertical extent: above the floor (the base top or the
+/// plate), below a ceiling wall, and not beyond the estimated surface by more than the bed's
+/// own depth (an error: there is nothing to sample); above the surface, a warning.
+fn check_heights(scene: &Scene, species: &[super::resolve::SpeciesProps], c: &mut Checker) {
+    let floor = base_top(scene, species);
+    let ceiling = scene
+        .walls
+        .iter()
+        .filter(|w| w.facing == Facing::Down)
+        .map(|w| w.y)
+        .fold(f64::INFINITY, f64::min);
+    let h = estimated_h_c(scene, species);
+    let top = match h {
+        Some(h) => ceiling.min(h + (h - floor).max(0.0)),
+        None => ceiling,
+    };
+    let mut heights: Vec<(&[&str], f64)> = vec![];
+    if scene.intruder.is_none()
+        && let Some(y) = scene.probes.point.as_ref().and_then(|p| p.y)
+    {
+        heights.push((&["probes", "point", "y"], y));
+    }
+    if let Some(s) = &scene.probes.w_study {
+        heights.push((&["probes", "w_study", "y"], s.y));
+    }
+    for (path, y) in heights {
+        if y < floor || y > top {
+            let hi = if top.is_finite() {
+                format!("{top:.4}")
+            } else {
+                format!("{MAX_LENGTH}")
+            };
+            c.err(
+                path,
+                format!(
+                    "the probe height {y} m is outside the bed; allowed: [{floor:.4}, {hi}] m \
+                     (from the base top to the estimated surface plus the bed depth, or a ceiling)"
+                ),
+                None,
+            );
+        } else if let Some(h) = h
+            && y > h
+        {
+            c.warn(
+                path,
+                format!("the probe height {y} m is above the estimated surface h_c ≈ {h:.4} m"),
+                Some("P and T are about zero above the surface".into()),
             );
         }
     }
