@@ -43,6 +43,12 @@ pub fn locate(text: &str, path: &[&str]) -> Option<(usize, usize)> {
     found.map(|(s, e)| (s, trim_end(&masked, s, e)))
 }
 
+/// [`mask`] of a text, as text (comments and strings are blanked whole, so it stays UTF-8).
+pub fn mask_text(text: &str) -> String {
+    let m = mask(text.as_bytes());
+    String::from_utf8(m).unwrap_or_else(|e| String::from_utf8_lossy(e.as_bytes()).into_owned())
+}
+
 /// The text with comments and string contents blanked (same length, newlines kept), so a
 /// lexical search sees only the RON structure.
 pub(crate) fn mask(b: &[u8]) -> Vec<u8> {
