@@ -307,13 +307,13 @@ fn check_basic(scene: &Scene, c: &mut Checker) {
             );
         } else if !(p.spacing_d.is_finite()
             && p.spacing_d > 1.0 + 2.0 * p.jitter_d
-            && p.spacing_d <= 10.0)
+            && p.spacing_d <= MAX_LENGTH)
         {
             c.err(
                 &["bed", "packing", "spacing_d"],
                 format!(
                     "lattice spacing {} d with jitter ±{} d lets particles overlap or is not a \
-                     number in range; allowed: ({}, 10] diameters",
+                     number in range; allowed: ({}, {MAX_LENGTH}] diameters",
                     p.spacing_d,
                     p.jitter_d,
                     1.0 + 2.0 * p.jitter_d
