@@ -299,7 +299,7 @@ fn the_issues_named_holes_are_refused_with_exit_2() {
         ],
         &["time.settle.theta_deg", "within ±90°"],
     );
-    // --duration is validated like the file: the averaging windows start at 30 s
+    // --duration is a positive number of seconds
     refused(
         &[
             "run",
@@ -307,9 +307,9 @@ fn the_issues_named_holes_are_refused_with_exit_2() {
             "--out",
             dir.join("r3").to_str().unwrap(),
             "--duration",
-            "20",
+            "NaN",
         ],
-        &["the start of the averaging window", "[0, 20) s"],
+        &["--duration must be a positive number of seconds, found NaN"],
     );
     // a bed larger than the machine, and the explicit override
     refused(

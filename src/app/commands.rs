@@ -156,17 +156,16 @@ pub fn execute(command: Command) -> Result<(), Failure> {
             from,
             args,
         } => {
-            let mut lo = args.load_options();
-            if let Some(d) = duration {
-                if !(d.is_finite() && d > 0.0) {
-                    return Err(Failure::input(format!(
-                        "--duration must be a positive number of seconds, found {d}"
-                    )));
-                }
-                // validated like the file (the averaging windows must start before it)
-                lo.sets.push(format!("time.duration={d:?}"));
+            // a short --duration may end a run before its averaging windows start (smoke
+            // tests do): only its own range is checked
+            if let Some(d) = duration
+                && !(d.is_finite() && d > 0.0 && d / 1.0e15 < 1.0)
+            {
+                return Err(Failure::input(format!(
+                    "--duration must be a positive number of seconds, found {d}; allowed: (0, 1e15) s"
+                )));
             }
-            let (s, warnings) = load(&scene, &lo)?;
+            let (s, warnings) = load(&scene, &args.load_options())?;
             if !quiet {
                 for w in &warnings {
                     eprintln!("{w}");

@@ -21,12 +21,24 @@ pub fn tiled_scene(target: &Scene, from: &Path) -> Result<Scene, String> {
     let ck_path = checkpoint::path_of(from);
     let dir = ck_path.parent().unwrap_or(Path::new("."));
     let src_path = dir.join("scene.ron");
-    let (src, _, _) = crate::scene::load(&src_path).map_err(|e| {
-        format!(
-            "--tile-from needs the source run's scene.ron ({}): {e}",
-            src_path.display()
-        )
-    })?;
+    // the recorded scene of a finished run, parsed but not validated again: a run shortened
+    // with `--duration` records averaging windows that start after its end, which a scene
+    // file may not have, and only the geometry is used here
+    let src = std::fs::read_to_string(&src_path)
+        .map_err(|e| e.to_string())
+        .and_then(|text| {
+            crate::scene::load::parse(&crate::scene::SceneSource {
+                path: src_path.clone(),
+                text,
+            })
+            .map_err(|e| e.to_string())
+        })
+        .map_err(|e| {
+            format!(
+                "--tile-from needs the source run's scene.ron ({}): {e}",
+                src_path.display()
+            )
+        })?;
     if src.intruder.is_some() {
         return Err(
             "--tile-from: the source run has an intruder; tile an intruder-free flow".into(),

@@ -865,9 +865,9 @@ fn check_fit(scene: &Scene, c: &mut Checker) {
     }
 }
 
-/// The probe heights inside the bed's vertical extent: above the floor (the base top or the
-/// plate), below a ceiling wall, and not beyond the estimated surface by more than the bed's
-/// own depth (an error: there is nothing to sample); above the surface, a warning.
+/// The probe heights inside the domain: above the floor (the base top or the plate) and
+/// below a ceiling wall, else an error; above the estimated surface h_c a warning (P and T
+/// are about zero there, which is a measurement, not a mistake, and h_c is an estimate).
 fn check_heights(scene: &Scene, species: &[super::resolve::SpeciesProps], c: &mut Checker) {
     let floor = base_top(scene, species);
     let ceiling = scene
@@ -877,10 +877,6 @@ fn check_heights(scene: &Scene, species: &[super::resolve::SpeciesProps], c: &mu
         .map(|w| w.y)
         .fold(f64::INFINITY, f64::min);
     let h = estimated_h_c(scene, species);
-    let top = match h {
-        Some(h) => ceiling.min(h + (h - floor).max(0.0)),
-        None => ceiling,
-    };
     let mut heights: Vec<(&[&str], f64)> = vec![];
     if scene.intruder.is_none()
         && let Some(y) = scene.probes.point.as_ref().and_then(|p| p.y)
@@ -891,17 +887,17 @@ fn check_heights(scene: &Scene, species: &[super::resolve::SpeciesProps], c: &mu
         heights.push((&["probes", "w_study", "y"], s.y));
     }
     for (path, y) in heights {
-        if y < floor || y > top {
-            let hi = if top.is_finite() {
-                format!("{top:.4}")
+        if y < floor || y > ceiling {
+            let hi = if ceiling.is_finite() {
+                format!("{ceiling:.4}")
             } else {
                 format!("{MAX_LENGTH}")
             };
             c.err(
                 path,
                 format!(
-                    "the probe height {y} m is outside the bed; allowed: [{floor:.4}, {hi}] m \
-                     (from the base top to the estimated surface plus the bed depth, or a ceiling)"
+                    "the probe height {y} m is outside the domain; allowed: [{floor:.4}, {hi}] m \
+                     (from the base top or floor to the ceiling wall or the height limit)"
                 ),
                 None,
             );
