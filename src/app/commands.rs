@@ -40,8 +40,8 @@ impl Failure {
 /// Carry out `command`.
 pub fn execute(command: Command) -> Result<(), Failure> {
     match command {
-        Command::Check { scene } => {
-            let (s, warnings) = load(&scene)?;
+        Command::Check { scene, args } => {
+            let (s, warnings) = load(&scene, &args.load_options())?;
             print!("{}", check::report(&s, &warnings));
             Ok(())
         }
@@ -60,6 +60,7 @@ pub fn execute(command: Command) -> Result<(), Failure> {
             quiet,
             plan,
             slurm,
+            args,
         } => {
             if crate::app::slurm::command::execute(
                 &sweep,
@@ -68,6 +69,7 @@ pub fn execute(command: Command) -> Result<(), Failure> {
                 cache.clone(),
                 quiet,
                 &slurm,
+                &args,
                 || default_out(&sweep, "sweep"),
             )? {
                 return Ok(());
@@ -81,7 +83,11 @@ pub fn execute(command: Command) -> Result<(), Failure> {
                 threads,
                 cache,
                 quiet,
+                sets: args.set.clone(),
+                allow_large: args.allow_large,
             };
+            // a bad sweep file, base scene or --set is bad input (exit 2), found before any run
+            sweep::load_inputs(&sweep, &opts.sets, opts.allow_large).map_err(report_input)?;
             let rs = sweep::run_sweep(&sweep, &opts).map_err(Failure::error)?;
             if !quiet {
                 eprintln!("sweep: {} cases in {}", rs.len(), out.display());
@@ -114,7 +120,7 @@ pub fn execute(command: Command) -> Result<(), Failure> {
             out,
             initial,
         } => {
-            let (s, _) = load(&scene)?;
+            let (s, _) = load(&scene, &scene::LoadOptions::default())?;
             let (text, out) = match (initial, out) {
                 (false, Some(out)) => (
                     export::lammps_data(&s, &checkpoint::path_of(&from)).map_err(Failure::error)?,
@@ -170,8 +176,9 @@ pub fn execute(command: Command) -> Result<(), Failure> {
             tile_from,
             json,
             ab_prefetch,
+            args,
         } => {
-            let (mut s, _) = load(&scene)?;
+            let (mut s, _) = load(&scene, &args.load_options())?;
             if let Some(src) = &tile_from {
                 s = tile::tiled_scene(&s, src).map_err(Failure::input)?;
             }
@@ -202,8 +209,18 @@ pub fn execute(command: Command) -> Result<(), Failure> {
             force,
             stop_after_steps,
             from,
+            args,
         } => {
-            let (s, warnings) = load(&scene)?;
+            // a short --duration may end a run before its averaging windows start (smoke
+            // tests do): only its own range is checked
+            if let Some(d) = duration
+                && !(d.is_finite() && d > 0.0 && d / 1.0e15 < 1.0)
+            {
+                return Err(Failure::input(format!(
+                    "--duration must be a positive number of seconds, found {d}; allowed: (0, 1e15) s"
+                )));
+            }
+            let (s, warnings) = load(&scene, &args.load_options())?;
             if !quiet {
                 for w in &warnings {
                     eprintln!("{w}");
@@ -239,7 +256,11 @@ pub fn execute(command: Command) -> Result<(), Failure> {
                     code: 130,
                     message: Some(format!(
                         "interrupted at step {step} (t = {t:.4} s); checkpoint written.\n\
-                         resume with: granlift run {scene} --resume --out {dir}"
+                         resume with: granlift run {scene}{} --resume --out {dir}",
+                        args.set
+                            .iter()
+                            .map(|a| format!(" --set '{a}'"))
+                            .collect::<String>()
                     )),
                 }),
                 // an occupied folder or an unreadable checkpoint is bad input, not a failed run
@@ -252,16 +273,22 @@ pub fn execute(command: Command) -> Result<(), Failure> {
     }
 }
 
-/// Load and validate a scene; a bad scene file is reported with miette (file, line, column,
-/// the offending line, what is allowed) and exits with 2.
-fn load(path: &Path) -> Result<(Scene, Vec<String>), Failure> {
-    scene::load(path).map(|(s, _, w)| (s, w)).map_err(|e| {
-        eprintln!("{:?}", miette::Report::new(e));
-        Failure {
-            code: 2,
-            message: None,
-        }
-    })
+/// Load and validate a scene with the command's `--set` overrides; a bad scene file or
+/// override is reported with miette (file, line, column, the offending line, what is
+/// allowed) and exits with 2.
+fn load(path: &Path, opts: &scene::LoadOptions) -> Result<(Scene, Vec<String>), Failure> {
+    scene::load_with(path, opts)
+        .map(|(s, _, w)| (s, w))
+        .map_err(report_input)
+}
+
+/// Print a scene error with miette; exit status 2.
+fn report_input(e: scene::SceneError) -> Failure {
+    eprintln!("{:?}", miette::Report::new(e));
+    Failure {
+        code: 2,
+        message: None,
+    }
 }
 
 /// `runs/<stem of the input file>` (or `runs/<fallback>`).
@@ -371,6 +398,7 @@ mod tests {
     fn a_missing_scene_file_exits_with_2() {
         let f = execute(Command::Check {
             scene: "no/such/scene.ron".into(),
+            args: Default::default(),
         })
         .unwrap_err();
         assert_eq!(f.code, 2);

@@ -19,5 +19,6 @@ pub mod scene_diff;
 pub mod slurm;
 pub mod speed_error;
 pub mod sweep;
+pub mod sweep_check;
 pub mod sweep_task;
 pub mod tile;

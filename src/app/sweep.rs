@@ -13,11 +13,12 @@
 //! one (a checkpoint, no complete summary) continues with `--resume`. Results: `sweep.csv`
 //! (one row per case), `lift_<case>.json`, and the figures (`granlift plot`).
 
+use crate::app::sweep_check;
 use crate::lift::experiment::{LiftResult, evaluate};
 use crate::lift::stats::Average;
 use crate::output::atomic::write_atomic;
 use crate::scene::schema::*;
-use crate::scene::{load, to_ron};
+use crate::scene::{SceneError, load, to_ron};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -119,19 +120,27 @@ pub struct SweepOptions {
     pub threads: usize,
     pub cache: Option<PathBuf>,
     pub quiet: bool,
+    /// `--set` arguments: `sweep.KEY=VALUE` changes the sweep file, any other key the base
+    /// scene (and so every scene derived from it, and their cache hashes).
+    pub sets: Vec<String>,
+    /// `--allow-large`, passed on to every run.
+    pub allow_large: bool,
 }
 
 fn hash_of(scene: &Scene) -> String {
     crate::output::checkpoint::scene_hash(scene)[..16].to_string()
 }
 
-/// Read a sweep file.
+/// Read a sweep file (no overrides, no validation).
 pub fn load_sweep(path: &Path) -> Result<Sweep, String> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| format!("cannot read sweep file {}: {e}", path.display()))?;
-    let sw = load::ron_options()
-        .from_str::<Sweep>(&text)
-        .map_err(|e| format!("{}:{}: {}", path.display(), e.span, e.code))?;
+    let sw = load_sweep_with(path, &[]).map_err(|e| format!("{:?}", miette::Report::new(e)))?;
+    check_until_se(path, &sw)?;
+    Ok(sw)
+}
+
+/// The adaptive stop of a sweep file: a positive SE target, checked at multiples of the
+/// cases' tether cadence.
+fn check_until_se(path: &Path, sw: &Sweep) -> Result<(), String> {
     if let Some(u) = &sw.until_se
         && (!(u.se.is_finite() && u.se > 0.0)
             || u.check_every == 0
@@ -144,7 +153,61 @@ pub fn load_sweep(path: &Path) -> Result<Sweep, String> {
             u.check_every
         ));
     }
+    Ok(())
+}
+
+/// Read a sweep file with `sweep.*` overrides (given without the `sweep.` prefix), its own
+/// numbers validated.
+pub fn load_sweep_with(path: &Path, sets: &[String]) -> Result<Sweep, SceneError> {
+    let text = std::fs::read_to_string(path).map_err(|e| SceneError {
+        message: format!("cannot read sweep file {}: {e}", path.display()),
+        src: None,
+        span: None,
+        label: String::new(),
+        help: None,
+        others: vec![],
+    })?;
+    let p = load::patch(path, text, sets)?;
+    let sw = load::ron_options()
+        .from_str::<Sweep>(&p.src.text)
+        .map_err(|e| load::attribute_parse_error(load::ron_error(&p.src, &e), &p))?;
+    load::report(&p, sweep_check::check_numbers(&sw))?;
     Ok(sw)
+}
+
+/// The `--set` arguments for the sweep file (`sweep.` stripped) and for the base scene.
+fn split_sets(sets: &[String]) -> (Vec<String>, Vec<String>) {
+    let (sweep, base): (Vec<&String>, Vec<&String>) = sets
+        .iter()
+        .partition(|a| a.trim_start().starts_with("sweep."));
+    (
+        sweep
+            .into_iter()
+            .map(|a| a.trim_start()["sweep.".len()..].to_string())
+            .collect(),
+        base.into_iter().cloned().collect(),
+    )
+}
+
+/// The sweep file and its base scene, both with their overrides and validated, and every
+/// scene the sweep derives from them checked: all the input problems before anything runs.
+pub fn load_inputs(
+    path: &Path,
+    sets: &[String],
+    allow_large: bool,
+) -> Result<(Sweep, Scene), SceneError> {
+    let (sweep_sets, base_sets) = split_sets(sets);
+    let sw = load_sweep_with(path, &sweep_sets)?;
+    let base_path = path.parent().unwrap_or(Path::new(".")).join(&sw.base);
+    let lo = load::LoadOptions {
+        sets: base_sets,
+        allow_large,
+    };
+    let (base, _, _) = load::load_with(&base_path, &lo)?;
+    let text = std::fs::read_to_string(path).unwrap_or_default();
+    let p = load::patch(path, text, &sweep_sets)?;
+    load::report(&p, sweep_check::check_scenes(&sw, &base))?;
+    Ok((sw, base))
 }
 
 /// The tether cadence of every case [steps].
@@ -355,11 +418,18 @@ pub struct Plan {
 impl Plan {
     /// The plan of the sweep file `path` into `out` (developed flows in `cache`, default
     /// `<out>/../cache`).
-    pub fn load(path: &Path, out: &Path, cache: Option<&Path>) -> Result<Plan, String> {
-        let sw = load_sweep(path)?;
-        let base_path = path.parent().unwrap_or(Path::new(".")).join(&sw.base);
-        let (base, _, _) =
-            load::load(&base_path).map_err(|e| format!("{:?}", miette::Report::new(e)))?;
+    /// `sets` and `allow_large`: the `--set` overrides and `--allow-large` (see
+    /// [`load_inputs`]); every task of the plan must be loaded with the same ones.
+    pub fn load(
+        path: &Path,
+        out: &Path,
+        cache: Option<&Path>,
+        sets: &[String],
+        allow_large: bool,
+    ) -> Result<Plan, String> {
+        let (sw, base) = load_inputs(path, sets, allow_large)
+            .map_err(|e| format!("{:?}", miette::Report::new(e)))?;
+        check_until_se(path, &sw)?;
         let cache = cache
             .map(Path::to_path_buf)
             .unwrap_or_else(|| out.parent().unwrap_or(Path::new(".")).join("cache"));
@@ -539,6 +609,13 @@ fn run_jobs(sweep: &Path, plan: &Plan, list: Vec<&Task>, opts: &SweepOptions) ->
                 .arg(opts.threads.to_string())
                 .arg("--run-task")
                 .arg(j.id());
+            if opts.allow_large {
+                cmd.arg("--allow-large");
+            }
+            // the task re-reads the sweep: it gets the same overrides
+            for a in &opts.sets {
+                cmd.arg("--set").arg(a);
+            }
             if !opts.quiet {
                 eprintln!("sweep: start {}", j.label);
             }
@@ -762,7 +839,13 @@ pub fn write_table(
 
 /// Run (or continue) a sweep.
 pub fn run_sweep(path: &Path, opts: &SweepOptions) -> Result<Vec<LiftResult>, String> {
-    let plan = Plan::load(path, &opts.out, opts.cache.as_deref())?;
+    let plan = Plan::load(
+        path,
+        &opts.out,
+        opts.cache.as_deref(),
+        &opts.sets,
+        opts.allow_large,
+    )?;
     std::fs::create_dir_all(&opts.out).map_err(|e| e.to_string())?;
     if opts.plan {
         for t in &plan.flows {
@@ -825,7 +908,11 @@ pub fn collect(
                 continue;
             }
             Err(e) => {
-                missing.push(format!("{} {} (unreadable summary)", t.id(), t.dir.display()));
+                missing.push(format!(
+                    "{} {} (unreadable summary)",
+                    t.id(),
+                    t.dir.display()
+                ));
                 failures.push(format!("collecting {}: {e}", c.tag()));
                 continue;
             }

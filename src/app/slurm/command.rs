@@ -26,10 +26,24 @@ pub fn execute(
     cache: Option<PathBuf>,
     quiet: bool,
     args: &SlurmArgs,
+    scene_args: &crate::app::cli::SceneArgs,
     default_out: impl Fn() -> PathBuf,
 ) -> Result<bool, Failure> {
     if !(args.slurm || args.status || args.run_task.is_some() || args.collect) {
         return Ok(false);
+    }
+    // the batch scripts re-read the sweep file as it is: an override on the command line would
+    // reach the submitting process only, so it is refused (the local sweep passes its
+    // overrides on to each task's `--run-task`)
+    if args.slurm && !scene_args.set.is_empty() {
+        return Err(Failure {
+            code: 2,
+            message: Some(
+                "error: --set cannot be combined with --slurm (the batch tasks read the sweep \
+                 file as it is): write the change into the sweep file or its base scene"
+                    .into(),
+            ),
+        });
     }
     // `granlift sweep DIR --status`: the sweep file and cache from DIR's ledger
     let (sweep, out, cache) = if sweep.is_dir() {
@@ -48,7 +62,14 @@ pub fn execute(
     } else {
         (sweep.to_path_buf(), out.unwrap_or_else(default_out), cache)
     };
-    let plan = Plan::load(&sweep, &out, cache.as_deref()).map_err(|e| Failure {
+    let plan = Plan::load(
+        &sweep,
+        &out,
+        cache.as_deref(),
+        &scene_args.set,
+        scene_args.allow_large,
+    )
+    .map_err(|e| Failure {
         code: 2,
         message: Some(format!("error: {e}")),
     })?;
@@ -81,7 +102,8 @@ pub fn execute(
     }
     if args.collect {
         let mut failures = vec![];
-        let (results, missing) = crate::app::sweep::collect(&plan, threads, &mut failures).map_err(error)?;
+        let (results, missing) =
+            crate::app::sweep::collect(&plan, threads, &mut failures).map_err(error)?;
         let mut text = format!(
             "# granlift sweep {}: the {} of {} cases without a result when the collect ran (task, folder, why)\n",
             plan.sweep.name,

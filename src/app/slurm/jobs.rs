@@ -201,6 +201,8 @@ mod tests {
             &root.join("scenes/tests/sweep_slurm.ron"),
             &std::env::temp_dir().join("granlift-jobs-test/out"),
             None,
+            &[],
+            false,
         )
         .unwrap()
     }
