@@ -99,6 +99,8 @@ fn main() -> Result<(), String> {
         threads: 1,
         quiet: true,
         resume: false,
+        // the example's own folder: each run replaces the previous one's outputs
+        force: true,
         stop_after_steps: None,
         from: None,
     };

@@ -7,7 +7,7 @@
 //! physically allowed (the lists below, each entry with its reason); every refusal is a
 //! spanned error (it points at a line of the file).
 
-use granlift::app::sweep::{SweepOptions, load_inputs};
+use granlift::app::sweep::load_inputs;
 use granlift::scene::{finite, load_text, locate};
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
@@ -256,17 +256,7 @@ fn every_number_of_every_shipped_sweep_is_validated() {
         .filter_map(|(k, (file, field, value, text))| {
             let path = dir.join(format!("v{k}.ron"));
             std::fs::write(&path, text).unwrap();
-            let opts = SweepOptions {
-                plan: true,
-                out: dir.join("out"),
-                jobs: 1,
-                threads: 1,
-                cache: None,
-                quiet: true,
-                sets: vec![],
-                allow_large: false,
-            };
-            let outcome = std::panic::catch_unwind(|| match load_inputs(&path, &opts) {
+            let outcome = std::panic::catch_unwind(|| match load_inputs(&path, &[], false) {
                 Ok((sw, base)) => {
                     let mut v: Vec<f64> =
                         finite::floats(&base).into_iter().map(|(_, x)| x).collect();

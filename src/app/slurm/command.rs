@@ -19,6 +19,8 @@ fn error(what: impl std::fmt::Display) -> Failure {
 }
 
 /// Carry out a SLURM mode; `Ok(false)` when none was asked for (a local sweep).
+// the `sweep` command's own arguments, handed over as clap parsed them
+#[allow(clippy::too_many_arguments)]
 pub fn execute(
     sweep: &Path,
     out: Option<PathBuf>,
