@@ -34,7 +34,10 @@ def read_table(path):
             vals = vals + ["nan"] * (len(names) - len(vals))
         for c, (n, v) in enumerate(zip(names, vals)):
             v = v.strip()
-            if v in ("true", "false"):
+            if v == "":
+                # sweep.csv leaves a value empty where it does not apply (its header says so)
+                x = float("nan")
+            elif v in ("true", "false"):
                 x = 1.0 if v == "true" else 0.0
             else:
                 try:

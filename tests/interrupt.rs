@@ -92,21 +92,57 @@ fn term_and_usr1_checkpoint_like_ctrl_c() {
     }
 }
 
+/// Whether SIGINT is still pending (not yet delivered) for process `pid`: standard signals do
+/// not queue, so a second `kill -INT` sent while the first is pending merges with it.
+fn sigint_pending(pid: u32) -> Option<bool> {
+    let status = std::fs::read_to_string(format!("/proc/{pid}/status")).ok()?;
+    let mask = |key: &str| {
+        status
+            .lines()
+            .find_map(|l| l.strip_prefix(key))
+            .and_then(|v| u64::from_str_radix(v.trim(), 16).ok())
+            .unwrap_or(0)
+    };
+    // SIGINT = 2: bit 1 of the pending masks (thread and process)
+    Some((mask("SigPnd:") | mask("ShdPnd:")) & 0b10 != 0)
+}
+
 #[test]
 fn a_second_ctrl_c_exits_at_once() {
-    let out = tmp("twice");
-    let child = running(&out);
-    let pid = child.id();
-    signal(&format!("kill -INT {pid}; kill -INT {pid}"));
-    let o = child.wait_with_output().unwrap();
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(130), "{err}");
-    // the first Ctrl-C's orderly end prints the resume hint; the immediate exit does not
-    assert!(
-        !err.contains("resume with"),
-        "the second Ctrl-C did not cut the run short: {err}"
+    // The second SIGINT is sent as soon as the first has been delivered (it no longer shows
+    // as pending in /proc), while the run writes its checkpoint. On a small scene that write
+    // can be over before the second signal lands, in which case the run ends in order: such
+    // an attempt proves nothing and is repeated (at most 10 times); an immediate exit must be
+    // seen in one of them.
+    let mut orderly = vec![];
+    for attempt in 0..10 {
+        let out = tmp(&format!("twice{attempt}"));
+        let child = running(&out);
+        let pid = child.id();
+        signal(&format!("kill -INT {pid}"));
+        let t0 = Instant::now();
+        while sigint_pending(pid) == Some(true) && t0.elapsed() < Duration::from_secs(10) {
+            std::hint::spin_loop();
+        }
+        // a process already gone ends with its orderly status below
+        let _ = Command::new("kill")
+            .args(["-INT", &pid.to_string()])
+            .status();
+        let o = child.wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr).to_string();
+        assert_eq!(o.status.code(), Some(130), "{err}");
+        // what is on disk is a complete checkpoint (written atomically): the run resumes
+        // from it either way
+        resumes_to_the_end(&out);
+        let _ = std::fs::remove_dir_all(&out);
+        // the first Ctrl-C's orderly end prints the resume hint; the immediate exit does not
+        if !err.contains("resume with") {
+            return;
+        }
+        orderly.push(err);
+    }
+    panic!(
+        "in 10 attempts the second Ctrl-C never cut the run short: {:?}",
+        orderly.last()
     );
-    // what is on disk is a complete checkpoint (written atomically): the run resumes from it
-    resumes_to_the_end(&out);
-    let _ = std::fs::remove_dir_all(out);
 }

@@ -504,13 +504,15 @@ mod tests {
         assert_eq!(back.format, 2);
         assert_eq!(back.state, ck.state);
         assert_eq!(back.history, ck.history);
-        // the accumulators are a serde_json::Value, whose float parsing is not exact to the
-        // last bit (serde_json without `float_roundtrip`), so they are compared apart
+        // the accumulators (a serde_json::Value) are compared apart; `encode` fills the
+        // image counts from the state (none crossed the box here: all zero)
         let blank = |m: &CheckpointMeta| CheckpointMeta {
             observers: serde_json::Value::Null,
+            image: vec![],
             ..m.clone()
         };
         assert_eq!(blank(&back.meta), blank(&ck.meta));
+        assert_eq!(back.meta.image, vec![0; 2 * ck.state.n()]);
         assert_eq!(
             back.meta.observers["slab"]["samples"],
             ck.meta.observers["slab"]["samples"]
