@@ -40,14 +40,15 @@ fn steps(out: &Path) -> u64 {
     s["steps"].as_u64().unwrap()
 }
 
-/// `resume.ron` with an adaptive stop of target `se`, checked every 2000 steps.
-fn scene_with(dir: &Path, se: Option<f64>) -> PathBuf {
+/// `resume.ron` with an adaptive stop of target `se` over at least `min` correlation times,
+/// checked every 2000 steps.
+fn scene_with(dir: &Path, se: Option<(f64, f64)>) -> PathBuf {
     let text = std::fs::read_to_string(root().join("scenes/tests/resume.ron")).unwrap();
     let old = "time: Time(dt: 1e-5, duration: 0.25, settle: Settle(duration: 0.05)),";
     assert!(text.contains(old), "resume.ron's time line changed");
     let new = match se {
-        Some(se) => format!(
-            "time: Time(dt: 1e-5, duration: 0.25, settle: Settle(duration: 0.05), until_se: UntilSe(se: {se:e}, check_every: 2000)),"
+        Some((se, min)) => format!(
+            "time: Time(dt: 1e-5, duration: 0.25, settle: Settle(duration: 0.05), until_se: UntilSe(se: {se:e}, check_every: 2000, min_t_over_tau: {min:e})),"
         ),
         None => old.to_string(),
     };
@@ -64,7 +65,7 @@ fn a_run_stops_itself_and_a_resumed_one_at_the_same_step() {
     let o = run(&scene_with(&d, None), &full, &[]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let tether = std::fs::read_to_string(full.join("tether.csv")).unwrap();
-    let (s, _, _) = granlift::scene::load(&scene_with(&d, Some(1.0))).unwrap();
+    let (s, _, _) = granlift::scene::load(&scene_with(&d, Some((1.0, 0.0)))).unwrap();
     let rule = StopRule::of(&s).unwrap();
     let total = steps(&full);
     // the tether.csv prefix up to a step (rows are written every 20 steps, t = step·dt)
@@ -83,23 +84,29 @@ fn a_run_stops_itself_and_a_resumed_one_at_the_same_step() {
         }
         out
     };
-    let se_at = |step: u64| -> Option<f64> {
+    let se_at = |step: u64| -> Option<(f64, f64)> {
         let p = d.join("prefix.csv");
         std::fs::write(&p, prefix(step)).unwrap();
         rule.lift_se(&p).unwrap()
     };
-    let checks: Vec<(u64, f64)> = (1..)
+    let checks: Vec<(u64, f64, f64)> = (1..)
         .map(|k| k * 2000)
         .take_while(|&c| c < total)
-        .filter_map(|c| se_at(c).map(|se| (c, se)))
+        .filter_map(|c| se_at(c).map(|(se, n)| (c, se, n)))
         .collect();
     assert!(checks.len() >= 4, "checks with an SE: {checks:?}");
-    // the target: the SE at the third check; the predicted stop is the first check at or
-    // below it (possibly earlier, since the SE is not monotone)
-    let target = checks[2].1;
-    let stop = checks.iter().find(|c| c.1 <= target).unwrap().0;
+    // the target: the SE at the third check, over at least the T/τ of the second; the
+    // predicted stop is the first check that meets both (possibly earlier, since neither
+    // the SE nor T/τ is monotone)
+    let (target, min) = (checks[2].1, checks[1].2);
+    let rule = StopRule {
+        target_se: target,
+        min_t_over_tau: min,
+        ..rule
+    };
+    let stop = checks.iter().find(|c| rule.satisfied(c.1, c.2)).unwrap().0;
     assert!(stop < total);
-    let scene = scene_with(&d, Some(target));
+    let scene = scene_with(&d, Some((target, min)));
     let a = d.join("a");
     let o = run(&scene, &a, &[]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -107,6 +114,12 @@ fn a_run_stops_itself_and_a_resumed_one_at_the_same_step() {
         steps(&a),
         stop,
         "stopped at the first check that reached {target}"
+    );
+    let (sa, _, _) = granlift::scene::load(&scene).unwrap();
+    assert_eq!(
+        granlift::app::sweep::finished(&a, &sa),
+        Ok(true),
+        "a run its adaptive stop ended counts as finished (a sweep collects it, never reruns it)"
     );
     let ta = std::fs::read_to_string(a.join("tether.csv")).unwrap();
     assert_eq!(

@@ -204,6 +204,7 @@ fn develop_dirs(extra: &[&str]) -> Vec<String> {
     let dirs: Vec<String> = out
         .lines()
         .filter_map(|l| l.strip_prefix("develop "))
+        .filter_map(|l| l.split_whitespace().next())
         .map(|l| {
             Path::new(l)
                 .file_name()

@@ -18,6 +18,8 @@ use std::path::Path;
 #[derive(Debug, Clone, PartialEq)]
 pub struct StopRule {
     pub target_se: f64,
+    /// The least T/τ at which the run may stop.
+    pub min_t_over_tau: f64,
     pub check_every: u64,
     /// The averaging start [s].
     pub start_s: f64,
@@ -35,6 +37,7 @@ impl StopRule {
         let g_y = crate::scene::resolve(scene).gravity.y.abs();
         Some(StopRule {
             target_se: u.se,
+            min_t_over_tau: u.min_t_over_tau,
             check_every: u.check_every,
             start_s: scene
                 .output
@@ -51,9 +54,10 @@ impl StopRule {
         step > 0 && step.is_multiple_of(self.check_every)
     }
 
-    /// The lift SE over the tether series in `tether.csv` from the averaging start; `None`
-    /// while there are too few samples (under 32).
-    pub fn lift_se(&self, tether_csv: &Path) -> Result<Option<f64>, String> {
+    /// The lift SE over the tether series in `tether.csv` from the averaging start and the
+    /// number of correlation times T/τ it spans; `None` while there are too few samples
+    /// (under 32).
+    pub fn lift_se(&self, tether_csv: &Path) -> Result<Option<(f64, f64)>, String> {
         let (h, rows) = read_csv(tether_csv)?;
         let col = |n: &str| {
             h.iter()
@@ -66,14 +70,20 @@ impl StopRule {
             .filter(|r| r.get(kt).is_some_and(|t| *t >= self.start_s))
             .filter_map(|r| r.get(kf).copied())
             .collect();
-        Ok(crate::lift::stats::average(&f, self.dt_sample).map(|a| a.se / self.weight))
+        Ok(crate::lift::stats::average(&f, self.dt_sample)
+            .map(|a| (a.se / self.weight, a.t_over_tau)))
+    }
+
+    /// May the run stop at an SE `se` over `t_over_tau` correlation times?
+    pub fn satisfied(&self, se: f64, t_over_tau: f64) -> bool {
+        se <= self.target_se && t_over_tau >= self.min_t_over_tau
     }
 
     /// Has the target been reached?
     pub fn reached(&self, tether_csv: &Path) -> Result<bool, String> {
         Ok(self
             .lift_se(tether_csv)?
-            .is_some_and(|se| se <= self.target_se))
+            .is_some_and(|(se, n)| self.satisfied(se, n)))
     }
 }
 
@@ -85,11 +95,27 @@ mod tests {
     fn checks_fall_on_fixed_multiples() {
         let r = StopRule {
             target_se: 0.05,
+            min_t_over_tau: 50.0,
             check_every: 1000,
             start_s: 0.0,
             weight: 1.0,
             dt_sample: 1e-4,
         };
         assert!(!r.due(0) && !r.due(999) && r.due(1000) && r.due(5000) && !r.due(5001));
+    }
+
+    #[test]
+    fn the_target_counts_only_over_enough_correlation_times() {
+        let r = StopRule {
+            target_se: 0.05,
+            min_t_over_tau: 50.0,
+            check_every: 1000,
+            start_s: 0.0,
+            weight: 1.0,
+            dt_sample: 1e-4,
+        };
+        assert!(r.satisfied(0.05, 50.0) && r.satisfied(0.01, 400.0));
+        assert!(!r.satisfied(0.01, 49.9), "too few correlation times");
+        assert!(!r.satisfied(0.051, 400.0), "SE above the target");
     }
 }

@@ -20,5 +20,6 @@ pub mod slurm;
 pub mod speed_error;
 pub mod sweep;
 pub mod sweep_check;
+pub mod sweep_plan;
 pub mod sweep_task;
 pub mod tile;

@@ -877,6 +877,10 @@ fn resume(scene: &Scene, opts: &RunOptions) -> Result<(Sim, Observers, Streams),
     ))
 }
 
+/// The `summary.json` field of a run that its adaptive stop ended: `{step, target_se,
+/// min_t_over_tau}`.
+pub const UNTIL_SE_STOP: &str = "until_se_stop";
+
 impl Runner<'_> {
     fn drive(&mut self) -> Result<Summary, RunError> {
         let total = self.sim.model.total_steps;
@@ -891,6 +895,7 @@ impl Runner<'_> {
         let watch_every = sc.watchdog.every;
         // the adaptive stop (`time.until_se`), checked at fixed step multiples only
         let stop = crate::app::adaptive_stop::StopRule::of(&sc);
+        let mut stopped_at: Option<u64> = None;
         if !self.opts.resume {
             // a last good state exists from the start
             self.checkpoint(0.0)?;
@@ -954,6 +959,7 @@ impl Runner<'_> {
                             self.sim.time()
                         );
                     }
+                    stopped_at = Some(next);
                     break;
                 }
             }
@@ -1003,7 +1009,19 @@ impl Runner<'_> {
         progress.finish();
         let wall = start.elapsed().as_secs_f64();
         self.checkpoint(wall)?;
-        let summary = self.summary(wall, session_steps);
+        let mut summary = self.summary(wall, session_steps);
+        if let (Some(step), Some(rule)) = (stopped_at, &stop) {
+            // the mark that this run is complete although it ended before `duration`
+            // (crate::app::sweep::finished)
+            summary.extra.insert(
+                UNTIL_SE_STOP.into(),
+                serde_json::json!({
+                    "step": step,
+                    "target_se": rule.target_se,
+                    "min_t_over_tau": rule.min_t_over_tau,
+                }),
+            );
+        }
         write_atomic(
             &self.opts.out.join("summary.json"),
             serde_json::to_string_pretty(&summary)

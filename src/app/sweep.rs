@@ -142,14 +142,18 @@ pub fn load_sweep(path: &Path) -> Result<Sweep, String> {
 /// cases' tether cadence.
 fn check_until_se(path: &Path, sw: &Sweep) -> Result<(), String> {
     if let Some(u) = &sw.until_se
-        && (!(u.se.is_finite() && u.se > 0.0)
+        && (!(u.se.is_finite()
+            && u.se > 0.0
+            && u.min_t_over_tau.is_finite()
+            && u.min_t_over_tau >= 0.0)
             || u.check_every == 0
             || !u.check_every.is_multiple_of(CASE_TETHER_EVERY))
     {
         return Err(format!(
-            "{}: until_se: se must be a positive number (got {}) and check_every a positive multiple of {CASE_TETHER_EVERY} steps (got {})",
+            "{}: until_se: se must be a positive number (got {}), min_t_over_tau zero or positive (got {}) and check_every a positive multiple of {CASE_TETHER_EVERY} steps (got {})",
             path.display(),
             u.se,
+            u.min_t_over_tau,
             u.check_every
         ));
     }
@@ -344,7 +348,10 @@ pub fn finished(dir: &Path, scene: &Scene) -> Result<bool, String> {
         )
     })?;
     let steps = (scene.time.duration / scene.time.dt).round() as u64;
-    Ok(done == steps)
+    // a run its adaptive stop ended before the cap is complete too
+    let stopped = scene.time.until_se.is_some()
+        && v[crate::app::run::UNTIL_SE_STOP]["step"].as_u64() == Some(done);
+    Ok(done == steps || stopped)
 }
 
 /// What a task of a sweep computes.
@@ -515,15 +522,7 @@ impl Plan {
     pub fn particle_steps(&self) -> [f64; 3] {
         let of = |ts: &[Task]| -> f64 {
             ts.iter()
-                .map(|t| {
-                    let d = crate::scene::derived::derive(&t.scene);
-                    let from = if t.from.is_some() {
-                        (self.sweep.develop / t.scene.time.dt).round()
-                    } else {
-                        0.0
-                    };
-                    d.mobile as f64 * (d.steps as f64 - from).max(0.0)
-                })
+                .map(|t| crate::app::sweep_plan::task_particle_steps(self, t))
                 .sum()
         };
         [of(&self.flows), of(&self.refs), of(&self.runs)]
@@ -848,19 +847,7 @@ pub fn run_sweep(path: &Path, opts: &SweepOptions) -> Result<Vec<LiftResult>, St
     )?;
     std::fs::create_dir_all(&opts.out).map_err(|e| e.to_string())?;
     if opts.plan {
-        for t in &plan.flows {
-            println!("develop {}", t.dir.display());
-        }
-        for t in &plan.runs {
-            println!("case {}", t.dir.display());
-        }
-        let [f, r, c] = plan.particle_steps();
-        println!(
-            "particle-steps {:.2e} (flows {f:.2e}, references {r:.2e}, cases {c:.2e}): {:.1} core-hours at {:.1e} particle-steps/s per core",
-            f + r + c,
-            (f + r + c) / PLAN_RATE / 3600.0,
-            PLAN_RATE
-        );
+        print!("{}", crate::app::sweep_plan::plan_text(&plan));
         return Ok(vec![]);
     }
     // 1. developed states, cached by scene hash
@@ -1037,6 +1024,12 @@ mod stats_columns {
         assert!(e.contains("bad.ron") && e.contains("multiple of 10"), "{e}");
         let e = load_sweep(&write("neg.ron", ", until_se: UntilSe(se: -1.0)")).unwrap_err();
         assert!(e.contains("positive number"), "{e}");
+        let e = load_sweep(&write(
+            "tau.ron",
+            ", until_se: UntilSe(se: 0.05, min_t_over_tau: -3.0)",
+        ))
+        .unwrap_err();
+        assert!(e.contains("min_t_over_tau zero or positive"), "{e}");
         let _ = std::fs::remove_dir_all(dir);
     }
 

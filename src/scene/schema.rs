@@ -319,7 +319,9 @@ pub struct Time {
 
 /// The adaptive stop: the lift's SE (over the tether series from the averaging start
 /// `output.profiles.start`) is evaluated at the steps that are multiples of `check_every`,
-/// and the run ends at the first such step where it is at most `se`.
+/// and the run ends at the first such step where it is at most `se` and the average spans at
+/// least `min_t_over_tau` integrated correlation times (an SE over fewer is not trusted: the
+/// estimate of τ itself is then too uncertain, docs/statistics.md).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct UntilSe {
@@ -328,10 +330,17 @@ pub struct UntilSe {
     /// Check cadence [steps]; a multiple of `output.tether_every`.
     #[serde(default = "default_check_every")]
     pub check_every: u64,
+    /// The least T/τ (averaging time over correlation time) at which the run may stop.
+    #[serde(default = "default_min_t_over_tau")]
+    pub min_t_over_tau: f64,
 }
 
 fn default_check_every() -> u64 {
     10_000
+}
+
+fn default_min_t_over_tau() -> f64 {
+    50.0
 }
 
 /// The step scheme.

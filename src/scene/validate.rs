@@ -468,6 +468,13 @@ fn check_basic(scene: &Scene, c: &mut Checker) {
             u.se,
             "the target SE of the lift",
         );
+        c.non_negative_max(
+            &["time", "until_se", "min_t_over_tau"],
+            u.min_t_over_tau,
+            "the least number of correlation times averaged over",
+            1e6,
+            "",
+        );
         if scene.intruder.is_none() {
             c.err(
                 &["time", "until_se"],
