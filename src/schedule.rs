@@ -119,7 +119,8 @@ pub fn run_system(sim: &mut Sim, s: System, diag: bool, fuse: bool) {
             None,
         ),
         System::Tether => {
-            (sim.spring_force, sim.tether_y) = tether::apply(&mut sim.state, &sim.tethers)
+            (sim.spring_force, sim.tether_y) =
+                tether::apply(&mut sim.state, &sim.tethers, &mut sim.tether_each)
         }
         // done by the contact pass
         System::Kick if sim.ended => {

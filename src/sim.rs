@@ -29,6 +29,9 @@ pub struct Sim {
     pub tethers: Vec<TetherSpec>,
     /// Spring force F_s,y of the (first) tether at the last evaluation [N].
     pub spring_force: f64,
+    /// Workspace: (F_s,y [N], y [m]) of every tether at the last evaluation, in the order of
+    /// `tethers`.
+    pub tether_each: Vec<(f64, f64)>,
     /// What a warm start with insertion did.
     pub inserted: Option<crate::world::insert::Insertion>,
     /// The next step's opening kick, drift and gravity are done (a fused step ended); the
@@ -56,7 +59,7 @@ impl Sim {
     /// A simulation over an existing World (no forces computed yet, no list built).
     pub fn from_world(scene: Scene, model: Model, world: World) -> Sim {
         let state = State::from_world(&world, &model);
-        let tethers: Vec<TetherSpec> = world
+        let mut tethers: Vec<TetherSpec> = world
             .query::<(&ParticleId, &Tether)>()
             .iter()
             .map(|(id, t)| TetherSpec {
@@ -65,6 +68,8 @@ impl Sim {
                 y0: t.y0,
             })
             .collect();
+        // in id order (the intruder lattice's order), whatever the World's storage order
+        tethers.sort_by_key(|t| t.id);
         let history = model.law.tangential != TangentialKind::None;
         let lists = Lists::new(&model, history);
         let schedule = Schedule::for_scene(!tethers.is_empty());
@@ -79,6 +84,7 @@ impl Sim {
             timers: Timers::default(),
             tethers,
             spring_force: 0.0,
+            tether_each: Vec::new(),
             inserted: None,
             started: false,
             ended: false,
@@ -133,9 +139,14 @@ impl Sim {
         let world = build_world(&scene, &model)?;
         let mut sim = Sim::from_world(scene, model, world);
         let fresh_glued = sim.state.glued.id.clone();
-        let intruder = sim.tethers.first().copied();
-        let ck_has_intruder = intruder.is_some_and(|t| ck.state.id.contains(&t.id));
-        let expected = sim.state.n() - usize::from(intruder.is_some() && !ck_has_intruder);
+        // the scene's intruders that the state to start from lacks (all or none)
+        let missing: Vec<TetherSpec> = sim
+            .tethers
+            .iter()
+            .filter(|t| !ck.state.id.contains(&t.id))
+            .copied()
+            .collect();
+        let expected = sim.state.n() - missing.len();
         if ck.state.n() != expected || ck.state.glued.len() != fresh_glued.len() {
             return Err(BuildError(format!(
                 "the state to start from holds {} mobile and {} glued particles; this scene needs {expected} and {} (same bed and base)",
@@ -159,35 +170,37 @@ impl Sim {
             .map(|&(o, p, h)| (o, map.get(&p).copied().unwrap_or(p), h))
             .collect();
         st.glued.id = fresh_glued;
-        match intruder {
-            Some(t) if !ck_has_intruder => {
+        match missing.is_empty() {
+            false => {
                 let sp = sim.model.intruder_species.unwrap_or(0);
                 let i = sim
                     .scene
                     .intruder
                     .clone()
                     .unwrap_or_else(|| unreachable!("a tether comes from the intruder"));
-                let centre = glam::DVec3::new(
-                    i.x.unwrap_or(0.5 * sim.model.lx),
-                    i.y0,
-                    i.z.unwrap_or(0.5 * sim.model.lz),
-                );
-                let ins = crate::world::insert::insert_intruder(
-                    &mut st,
-                    &mut history,
-                    &sim.model,
-                    sp,
-                    t.id,
-                    centre,
-                );
-                sim.inserted = Some(ins);
+                let centres =
+                    crate::world::intruder_lattice::centres(&i, sim.model.lx, sim.model.lz);
+                let mut all = crate::world::insert::Insertion::default();
+                for (t, centre) in missing.iter().zip(centres) {
+                    let ins = crate::world::insert::insert_intruder(
+                        &mut st,
+                        &mut history,
+                        &sim.model,
+                        sp,
+                        t.id,
+                        centre,
+                    );
+                    all.moved.extend(ins.moved);
+                    all.surface_y = ins.surface_y;
+                }
+                sim.inserted = Some(all);
                 sim.state = st;
                 // a fresh list from the new positions, the old contacts carried over by id
                 sim.lists
                     .rebuild_with_history(&mut sim.state, &sim.model, &history);
                 crate::schedule::prime(&mut sim);
             }
-            _ => {
+            true => {
                 sim.state = st;
                 let c = ck.meta.common;
                 sim.lists.restore(

@@ -114,13 +114,19 @@ impl ProbeSet {
                 }
                 .with(&p.w_scan, p.reading)
             });
-            let at = sim.intruder_slot().map(|s| {
-                (
-                    wrap_point(sim.state.kin[s].x, sim.model.lx, sim.model.lz),
-                    sim.state.id[s],
-                )
-            });
-            probe.sample(&frame, t, at);
+            // every tethered intruder (one, or a lattice's); none in a reference run
+            let at: Vec<(glam::DVec3, u32)> = sim
+                .tethers
+                .iter()
+                .map(|t| {
+                    let s = sim.state.slot_of_id[t.id as usize] as usize;
+                    (
+                        wrap_point(sim.state.kin[s].x, sim.model.lx, sim.model.lz),
+                        sim.state.id[s],
+                    )
+                })
+                .collect();
+            probe.sample(&frame, t, (!at.is_empty()).then_some(&at[..]));
         }
         if let (Some((every, start)), Some(ws)) = (cfg.wstudy, scene.probes.w_study.as_ref())
             && step >= start

@@ -399,20 +399,31 @@ impl Runner<'_> {
             && self.sim.intruder_slot().is_some()
         {
             // the height the spring force was computed at (x may already be drifted)
-            let y = self.sim.tether_y;
-            t.row(&[
-                format!("{:.10e}", self.sim.time()),
-                format!("{y:e}"),
-                format!("{:e}", self.sim.spring_force),
-            ])
-            .map_err(io("writing tether.csv"))?;
+            if self.sim.tethers.len() == 1 {
+                let y = self.sim.tether_y;
+                t.row(&[
+                    format!("{:.10e}", self.sim.time()),
+                    format!("{y:e}"),
+                    format!("{:e}", self.sim.spring_force),
+                ])
+                .map_err(io("writing tether.csv"))?;
+            } else {
+                t.row(&lattice_tether_row(&self.sim))
+                    .map_err(io("writing tether.csv"))?;
+            }
         }
         if step >= self.profile_start {
             if !self.sim.tethers.is_empty() {
                 if self.obs.spring_n == 0 {
                     self.obs.spring_t[0] = self.sim.time();
                 }
-                self.obs.spring_sum += self.sim.spring_force;
+                self.obs.spring_sum += if self.sim.tethers.len() == 1 {
+                    self.sim.spring_force
+                } else {
+                    // a lattice: the mean over its intruders
+                    let e = &self.sim.tether_each;
+                    e.iter().map(|p| p.0).sum::<f64>() / e.len().max(1) as f64
+                };
                 self.obs.spring_n += 1;
                 self.obs.spring_t[1] = self.sim.time();
             }
@@ -506,7 +517,7 @@ impl Runner<'_> {
             }
         });
         // every mobile particle but the intruder (bed and explicit particles alike)
-        let n_bed = n - usize::from(sim.intruder_slot().is_some());
+        let n_bed = n - sim.tethers.len();
         let extra = self.cg_summary(hb);
         Summary {
             granlift_version: env!("CARGO_PKG_VERSION").into(),
@@ -745,7 +756,19 @@ fn fresh(scene: &Scene, opts: &RunOptions) -> Result<(Sim, Observers, Streams), 
         &cols,
     )
     .map_err(io("creating thermo.csv"))?;
-    let tether = if let Some(t) = sim.tethers.first() {
+    let tether = if sim.tethers.len() > 1 {
+        Some(
+            CsvStream::create(
+                &opts.out.join("tether.csv"),
+                &lattice_tether_header(scene, &sim),
+                &lattice_tether_columns(sim.tethers.len())
+                    .iter()
+                    .map(String::as_str)
+                    .collect::<Vec<_>>(),
+            )
+            .map_err(io("creating tether.csv"))?,
+        )
+    } else if let Some(t) = sim.tethers.first() {
         Some(
             CsvStream::create(
                 &opts.out.join("tether.csv"),
@@ -875,6 +898,77 @@ fn resume(scene: &Scene, opts: &RunOptions) -> Result<(Sim, Observers, Streams),
             contacts,
         },
     ))
+}
+
+/// The columns of the tether.csv of an intruder lattice: the per-sample means over the N
+/// intruders under the single intruder's names (what the lift evaluation and the adaptive
+/// stop read), the smallest surface gap, then every intruder's height and spring force.
+fn lattice_tether_columns(n: usize) -> Vec<String> {
+    let mut c: Vec<String> = ["t_s", "y_m", "spring_force_n", "min_gap_m"]
+        .into_iter()
+        .map(String::from)
+        .collect();
+    c.extend((1..=n).map(|k| format!("y_m_{k}")));
+    c.extend((1..=n).map(|k| format!("spring_force_n_{k}")));
+    c
+}
+
+fn lattice_tether_header(scene: &Scene, sim: &Sim) -> Vec<String> {
+    let t = sim.tethers[0];
+    let n = sim.tethers.len();
+    header_comments(
+        scene,
+        sim,
+        "tether",
+        &[
+            (
+                "spring",
+                &format!(
+                    "F_s = -k_s (y - y0) on each of {n} intruders (lattice), k_s = {} N/m, y0 = {} m",
+                    t.k_s, t.y0
+                ),
+            ),
+            ("y_m", "mean height of the intruders [m]"),
+            (
+                "spring_force_n",
+                "mean F_s,y over the intruders [N] (the series the lift and its SE come from)",
+            ),
+            (
+                "min_gap_m",
+                "smallest surface-to-surface distance between two intruders, periodic minimum image [m]",
+            ),
+            ("y_m_k", "height of intruder k (ids in order) [m]"),
+            ("spring_force_n_k", "F_s,y on intruder k [N]"),
+        ],
+    )
+}
+
+/// One row of a lattice's tether.csv (see [`lattice_tether_columns`]).
+fn lattice_tether_row(sim: &Sim) -> Vec<String> {
+    let each = &sim.tether_each;
+    let n = each.len().max(1) as f64;
+    let (fs, y) = each
+        .iter()
+        .fold((0.0, 0.0), |(a, b), &(f, y)| (a + f, b + y));
+    let spheres: Vec<(glam::DVec3, f64)> = sim
+        .tethers
+        .iter()
+        .map(|t| {
+            let s = sim.state.slot_of_id[t.id as usize] as usize;
+            (sim.state.kin[s].x, sim.state.radius[s])
+        })
+        .collect();
+    let gap = crate::world::intruder_lattice::min_surface_gap(&spheres, sim.model.lx, sim.model.lz)
+        .unwrap_or(f64::INFINITY);
+    let mut row = vec![
+        format!("{:.10e}", sim.time()),
+        format!("{:e}", y / n),
+        format!("{:e}", fs / n),
+        format!("{gap:e}"),
+    ];
+    row.extend(each.iter().map(|&(_, y)| format!("{y:e}")));
+    row.extend(each.iter().map(|&(f, _)| format!("{f:e}")));
+    row
 }
 
 /// The `summary.json` field of a run that its adaptive stop ended: `{step, target_se,

@@ -209,6 +209,7 @@ fn lift_run(
         k_s: 80.0,
         x: None,
         z: None,
+        lattice: None,
     });
     let mut sim = Sim::warm_start(scene, ck).map_err(|e| e.0)?;
     // re-equilibration after the insertion: 0.2 s, less for very short averages (tests)

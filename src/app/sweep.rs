@@ -64,6 +64,10 @@ pub struct Sweep {
     /// Site options of `--slurm` (partition, account, ...); the command line overrides them.
     #[serde(default)]
     pub slurm: Option<crate::app::slurm::site::Site>,
+    /// Intruder lattices: every case is run with each (`IntruderLattice(nx, nz)`: nx·nz
+    /// intruders at y0, see docs/statistics.md); default one intruder.
+    #[serde(default = "one_intruder")]
+    pub lattices: Vec<IntruderLattice>,
     /// Adaptive stop of every case: `UntilSe(se, check_every)` ends a case when its lift SE
     /// reaches `se` (checked at multiples of `check_every` steps, a multiple of the cases'
     /// tether cadence of 10 steps); `measure` is then the cap. See docs/statistics.md.
@@ -71,6 +75,9 @@ pub struct Sweep {
     pub until_se: Option<UntilSe>,
 }
 
+fn one_intruder() -> Vec<IntruderLattice> {
+    vec![IntruderLattice { nx: 1, nz: 1 }]
+}
 fn one() -> Vec<f64> {
     vec![1.0]
 }
@@ -95,12 +102,20 @@ pub struct Case {
     pub theta: f64,
     pub y0: f64,
     pub seed: u64,
+    /// Intruders along x and z (1 × 1: one).
+    pub lattice: (u32, u32),
 }
 
 impl Case {
+    /// The case's name in folders and files; a lattice case ends in `_L{nx}x{nz}` (a single
+    /// intruder's tag is as before lattices existed).
     pub fn tag(&self) -> String {
+        let l = match self.lattice {
+            (1, 1) => String::new(),
+            (nx, nz) => format!("_L{nx}x{nz}"),
+        };
         format!(
-            "d{}_r{}_th{}_y{}_s{}",
+            "d{}_r{}_th{}_y{}_s{}{l}",
             self.d, self.rho, self.theta, self.y0, self.seed
         )
     }
@@ -230,13 +245,16 @@ pub fn cases(sw: &Sweep, base: &Scene) -> Vec<Case> {
             for &y0 in &sw.y0 {
                 for &rho in &sw.rho_ratio {
                     for &d in &sw.d_over_dp {
-                        v.push(Case {
-                            d,
-                            rho,
-                            theta,
-                            y0,
-                            seed,
-                        });
+                        for l in &sw.lattices {
+                            v.push(Case {
+                                d,
+                                rho,
+                                theta,
+                                y0,
+                                seed,
+                                lattice: (l.nx, l.nz),
+                            });
+                        }
                     }
                 }
             }
@@ -317,6 +335,10 @@ pub fn case_scene(sw: &Sweep, base: &Scene, c: &Case) -> Scene {
         k_s: sw.k_s,
         x: None,
         z: None,
+        lattice: match c.lattice {
+            (1, 1) => None,
+            (nx, nz) => Some(IntruderLattice { nx, nz }),
+        },
     });
     s.output.profiles.start = Some(t0);
     s.output.tether_every = CASE_TETHER_EVERY;
@@ -659,7 +681,8 @@ p0_pa,p0_pa_se,p0_pa_avg_s,p0_pa_tau_s,t0_j,t0_j_se,t0_j_avg_s,t0_j_tau_s,\
 dp_over_p0_se,dp_over_p0_avg_s,dp_over_p0_resolved,dt_over_t0_se,dt_over_t0_avg_s,dt_over_t0_resolved,\
 eq32_33_se,eq32_33_avg_s,eq32_33_resolved,f_bn_over_weight_se,f_bn_over_weight_avg_s,f_bn_over_weight_resolved,\
 neutral_rho_i_over_rho_p_se,neutral_rho_i_over_rho_p_avg_s,\
-jing_se,vdv_b130_se,vdv_b93_se,archimedes_se";
+jing_se,vdv_b130_se,vdv_b93_se,archimedes_se,\
+intruders,min_gap_over_dp,gap_valid";
 
 fn csv_row(r: &LiftResult) -> String {
     let o = |v: Option<f64>| v.map(|x| format!("{x:.6e}")).unwrap_or_default();
@@ -719,6 +742,15 @@ fn csv_row(r: &LiftResult) -> String {
     row += &d(r.neutral_avg, false);
     // Jing, van der Vaart and Archimedes use φ, φ_I, I_θ, μ only, which carry no SE
     row += ",,,,";
+    // the intruder lattice: its size, smallest surface gap over d_p, validity
+    let n = r.lattice.map_or(1, |[nx, nz]| nx * nz);
+    row += &format!(
+        ",{n},{},{}",
+        r.min_gap_over_dp
+            .map(|g| format!("{g:.4}"))
+            .unwrap_or_default(),
+        r.gap_valid.map(|v| v.to_string()).unwrap_or_default()
+    );
     row
 }
 
@@ -731,7 +763,15 @@ pub fn seed_table(rs: &[&LiftResult]) -> String {
     use crate::lift::seeds::combine;
     let mut s = String::from(SEED_COLUMNS);
     s += "\n";
-    let key = |r: &LiftResult| (r.theta_deg, r.y0_m, r.rho_i_over_rho_p, r.d_over_dp);
+    let key = |r: &LiftResult| {
+        (
+            r.theta_deg,
+            r.y0_m,
+            r.rho_i_over_rho_p,
+            r.d_over_dp,
+            r.lattice.map_or(1, |[nx, nz]| nx * nz),
+        )
+    };
     let mut k = 0;
     while k < rs.len() {
         let group: Vec<&LiftResult> = rs[k..]
@@ -809,8 +849,23 @@ pub fn write_table(
     s += "\n";
     let mut rs: Vec<&LiftResult> = results.iter().collect();
     rs.sort_by(|a, b| {
-        (a.theta_deg, a.y0_m, a.rho_i_over_rho_p, a.d_over_dp, a.seed)
-            .partial_cmp(&(b.theta_deg, b.y0_m, b.rho_i_over_rho_p, b.d_over_dp, b.seed))
+        let n = |r: &LiftResult| r.lattice.map_or(1, |[nx, nz]| nx * nz);
+        (
+            a.theta_deg,
+            a.y0_m,
+            a.rho_i_over_rho_p,
+            a.d_over_dp,
+            n(a),
+            a.seed,
+        )
+            .partial_cmp(&(
+                b.theta_deg,
+                b.y0_m,
+                b.rho_i_over_rho_p,
+                b.d_over_dp,
+                n(b),
+                b.seed,
+            ))
             .unwrap_or(std::cmp::Ordering::Equal)
     });
     for r in &rs {
@@ -992,6 +1047,34 @@ mod stats_columns {
             neutral_avg: Some(a),
             ..Default::default()
         }
+    }
+
+    /// `lattices` is a case dimension: a 1 × 1 case keeps the single intruder's tag and scene
+    /// (and so its folder and hash), a 2 × 2 one gets `_L2x2` and the lattice.
+    #[test]
+    fn a_sweep_runs_each_case_with_each_lattice() {
+        let dir = std::env::temp_dir().join(format!("granlift-sweep-lat-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join("l.ron");
+        std::fs::write(&p, "Sweep(name: \"l\", base: \"b.ron\", d_over_dp: [2.0], develop: 1.0, equilibrate: 0.1, measure: 5.0, reference_measure: 1.0, lattices: [IntruderLattice(nx: 1, nz: 1), IntruderLattice(nx: 2, nz: 2)])").unwrap();
+        let sw = load_sweep(&p).unwrap();
+        let (base, _, _) =
+            load::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/quick.ron")).unwrap();
+        let cs = cases(&sw, &base);
+        assert_eq!(cs.len(), 2);
+        assert_eq!(cs[0].tag(), "d2_r1_th25_y0.1_s1");
+        assert_eq!(cs[1].tag(), "d2_r1_th25_y0.1_s1_L2x2");
+        let single = case_scene(&sw, &base, &cs[0]);
+        assert_eq!(single.intruder.as_ref().unwrap().lattice, None);
+        assert!(
+            !to_ron(&single).contains("lattice"),
+            "the single case's scene is unchanged"
+        );
+        assert_eq!(
+            case_scene(&sw, &base, &cs[1]).intruder.unwrap().lattice,
+            Some(IntruderLattice { nx: 2, nz: 2 })
+        );
+        let _ = std::fs::remove_dir_all(dir);
     }
 
     #[test]

@@ -76,6 +76,16 @@ pub struct LiftResult {
     pub vdv_b93: Option<f64>,
     pub vdv_sigma: f64,
     pub archimedes: Option<f64>,
+    /// An intruder lattice's (nx, nz) (`None`: one intruder); the lift, P1 and T1 are then
+    /// per-sample means over its intruders.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lattice: Option<[u32; 2]>,
+    /// A lattice's smallest surface gap between two intruders over the whole run, over d_p,
+    /// and whether it stayed at least 2 (`MIN_GAP_DP`; a case whose gap fell below is invalid).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub min_gap_over_dp: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub gap_valid: Option<bool>,
     /// What made this evaluation (commit, compiler, threads, CPU).
     #[serde(default)]
     pub provenance: crate::output::provenance::Provenance,
@@ -256,6 +266,17 @@ pub fn evaluate(dir: &Path, reference: Option<&Path>, sigma: f64) -> Result<Lift
         provenance: crate::output::provenance::Provenance::current(),
         ..Default::default()
     };
+    if let Some(l) = intr.lattice {
+        use crate::world::intruder_lattice::MIN_GAP_DP;
+        r.lattice = Some([l.nx, l.nz]);
+        if let Ok(g) = tether.column("min_gap_m") {
+            let min = g.iter().copied().fold(f64::INFINITY, f64::min);
+            if min.is_finite() {
+                r.min_gap_over_dp = Some(min / d_p);
+                r.gap_valid = Some(min >= MIN_GAP_DP * d_p);
+            }
+        }
+    }
     let probe = probe_series(dir, intr.diameter, t0, t1)?;
     if let Some((ps, tts, dt)) = &probe {
         r.p1 = average(ps, *dt);

@@ -416,6 +416,51 @@ mod tests {
         );
     }
 
+    /// An intruder lattice: N series that share a common slow part (the flow's fluctuations
+    /// seen by every intruder), x_k = c s + sqrt(1 − c²) e_k with s, e_k independent
+    /// unit-variance AR(1). The case's SE is that of the per-sample mean over the intruders,
+    /// whose variance c² + (1 − c²)/N is what the z-scores must see: their variance is 1 (same
+    /// tolerance as above). Treating the intruders as independent (SE of one over sqrt(N))
+    /// would give var(z) = (c² + (1 − c²)/N) N = 2.5 here, which the test also shows.
+    #[test]
+    fn the_lattice_mean_carries_the_intruders_correlation() {
+        let (n_int, c2, k, len) = (4usize, 0.5f64, 300usize, 4096usize);
+        let (a, b) = (c2.sqrt(), (1.0 - c2).sqrt());
+        let (mut z, mut z_naive) = (vec![], vec![]);
+        for r in 0..k as u64 {
+            let s = ar1_eq(len, 0.9, 50_000 + r);
+            let each: Vec<Vec<f64>> = (0..n_int as u64)
+                .map(|j| {
+                    let e = ar1_eq(len, 0.9, 90_000 + 16 * r + j);
+                    s.iter().zip(&e).map(|(s, e)| a * s + b * e).collect()
+                })
+                .collect();
+            let mean: Vec<f64> = (0..len)
+                .map(|t| each.iter().map(|x| x[t]).sum::<f64>() / n_int as f64)
+                .collect();
+            let m = average(&mean, 1.0).unwrap();
+            z.push(m.mean / m.se);
+            let se1 = average(&each[0], 1.0).unwrap().se;
+            z_naive.push(m.mean / (se1 / (n_int as f64).sqrt()));
+        }
+        let var = |v: &[f64]| {
+            let m = v.iter().sum::<f64>() / v.len() as f64;
+            v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (v.len() - 1) as f64
+        };
+        let tol = 3.5 * (2.0 / (k - 1) as f64).sqrt() + 0.05;
+        let v = var(&z);
+        assert!(
+            (v - 1.0).abs() < tol,
+            "lattice mean var(z) = {v} (tolerance {tol})"
+        );
+        let naive = var(&z_naive);
+        let expected = (c2 + (1.0 - c2) / n_int as f64) * n_int as f64;
+        assert!(
+            (naive - expected).abs() < 0.2 * expected,
+            "independent-intruder SE: var(z) = {naive}, expected {expected}"
+        );
+    }
+
     #[test]
     fn block_average_finds_the_correlated_error() {
         // AR(1) with ρ = 0.9: SE = sqrt((1 + ρ)/(1 − ρ) / n) = sqrt(19/n)

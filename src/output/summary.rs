@@ -12,7 +12,7 @@ pub struct Summary {
     #[serde(default)]
     pub provenance: crate::output::provenance::Provenance,
     pub scene: String,
-    /// Mobile particles other than the intruder (the bed's and explicit ones alike).
+    /// Mobile particles other than the intruders (the bed's and explicit ones alike).
     pub particles: usize,
     /// All mobile particles (bed + explicit + intruder).
     pub mobile_particles: usize,

@@ -14,7 +14,8 @@ use glam::DVec3;
 pub fn frame_of(sim: &Sim) -> CgFrame {
     let st = &sim.state;
     let m = &sim.model;
-    let intruder = sim.tethers.first().map(|t| t.id);
+    // the tethered intruders' kinetic part does not count (one, or a lattice's few)
+    let tethered = |id: u32| sim.tethers.iter().any(|t| t.id == id);
     let mut f = CgFrame {
         lx: m.lx,
         lz: m.lz,
@@ -28,7 +29,7 @@ pub fn frame_of(sim: &Sim) -> CgFrame {
             radius: st.radius[a],
             mass: sp.mass,
             v: st.kin[a].v,
-            kinetic: Some(st.id[a]) != intruder,
+            kinetic: !tethered(st.id[a]),
         });
         f.particle_id.push(st.id[a]);
     }

@@ -110,17 +110,17 @@ impl PointProbe {
         self
     }
 
-    /// Sample at `at` (the intruder centre and id) or, if `None`, on the reference grid at
-    /// height y.
-    pub fn sample(&mut self, frame: &CgFrame, t: f64, at: Option<(DVec3, u32)>) {
+    /// Sample at `at` (the intruders' centres and ids: one, or a lattice's, whose readings are
+    /// averaged per sample) or, if `None`, on the reference grid at height y.
+    pub fn sample(&mut self, frame: &CgFrame, t: f64, at: Option<&[(DVec3, u32)]>) {
         let pts: Vec<DVec3> = match at {
-            Some((c, _)) => vec![c],
+            Some(a) => a.iter().map(|p| p.0).collect(),
             None => plane_grid(self.centres, frame.lx, frame.lz, self.y).collect(),
         };
-        // the focus-centred points: the intruder, or the bed particle nearest to each grid
+        // the focus-centred points: the intruders, or the bed particle nearest to each grid
         // point (within 2 largest radii; a dense bed always has one)
         let foci: Vec<(DVec3, u32)> = match at {
-            Some(a) => vec![a],
+            Some(a) => a.to_vec(),
             None => pts
                 .iter()
                 .filter_map(|c| nearest_bed_particle(frame, *c, 4.0 * frame.rmax))
@@ -154,8 +154,11 @@ impl PointProbe {
             let (mut p, mut tt) = (p / n, tt / n);
             // an intruder run under another reading than Eq. (10) as written
             if at.is_some() && self.reading != Reading::EQ10 {
-                let (c, id) = foci[0];
-                p = split(frame, c, ch.w_p, id).pressure(self.reading);
+                let v: Vec<Split> = foci
+                    .iter()
+                    .map(|&(c, id)| split(frame, c, ch.w_p, id))
+                    .collect();
+                p = Split::mean(&v).pressure(self.reading);
                 tt = st.temperature(self.reading.kinetic);
             }
             ch.t.push(t);
@@ -350,7 +353,7 @@ mod tests {
         reference.sample(&frame, 0.0, None);
         // the intruder path, centred on the same particle as if it were the intruder
         let mut intruder = PointProbe::new(&[d_p], d_p, x.y, 1);
-        intruder.sample(&frame, 0.0, Some((x, id)));
+        intruder.sample(&frame, 0.0, Some(&[(x, id)]));
         let (a, b) = (&reference.channels[0], &intruder.channels[0]);
         assert_eq!(a.scan, b.scan, "the same parts at every w of the scan");
         assert_eq!(a.split_t, b.split_t);
@@ -372,7 +375,7 @@ mod tests {
             volume: Volume::BedPart,
         };
         let mut o = PointProbe::new(&[d_p], d_p, x.y, 1).with(&W_SCAN, other);
-        o.sample(&frame, 0.0, Some((x, id)));
+        o.sample(&frame, 0.0, Some(&[(x, id)]));
         assert_eq!(o.channels[0].p[0], b.scan[0][j].pressure(other));
         assert_eq!(o.channels[0].temperature[0], b.split_t[0].t_all);
         // and the CSV carries every part, named by its scan factor

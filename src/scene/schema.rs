@@ -287,6 +287,21 @@ pub struct Intruder {
     /// Initial z [m] (default: box centre).
     #[serde(default)]
     pub z: Option<f64>,
+    /// Several identical tethered intruders at the same y0 on an nx × nz lattice (one per
+    /// cell, centred on (x, z)); `None` is one intruder. Left out of the written form when
+    /// absent, so that single-intruder scenes (and their hashes) are unchanged. See
+    /// `world/intruder_lattice.rs` and docs/statistics.md.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lattice: Option<IntruderLattice>,
+}
+
+/// The intruder lattice: nx intruders along x (the flow), nz along z, spaced l_x/nx and
+/// l_z/nz.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct IntruderLattice {
+    pub nx: u32,
+    pub nz: u32,
 }
 
 fn default_ks() -> f64 {

@@ -12,17 +12,15 @@ pub struct TetherSpec {
     pub y0: f64,
 }
 
-/// Add the spring forces; returns the spring force F_s,y [N] and the height [m] of the first
-/// tethered particle.
-pub fn apply(st: &mut State, tethers: &[TetherSpec]) -> (f64, f64) {
-    let mut first = (0.0, 0.0);
-    for (k, t) in tethers.iter().enumerate() {
+/// Add the spring forces; fills `each` with (F_s,y [N], y [m]) of every tether in order and
+/// returns those of the first.
+pub fn apply(st: &mut State, tethers: &[TetherSpec], each: &mut Vec<(f64, f64)>) -> (f64, f64) {
+    each.clear();
+    for t in tethers {
         let s = st.slot_of_id[t.id as usize] as usize;
         let fs = -t.k_s * (st.kin[s].x.y - t.y0);
         st.f[s].y += fs;
-        if k == 0 {
-            first = (fs, st.kin[s].x.y);
-        }
+        each.push((fs, st.kin[s].x.y));
     }
-    first
+    each.first().copied().unwrap_or((0.0, 0.0))
 }

@@ -2,7 +2,7 @@
 //! packing and explicit particles. All random choices come from one PCG stream seeded by
 //! the scene seed, in a fixed order, so the same scene gives the same World.
 //!
-//! Ids: mobile particles get 0..n_mobile (bed, then explicit particles, then the intruder),
+//! Ids: mobile particles get 0..n_mobile (bed, then explicit particles, then the intruders),
 //! glued spheres get `GLUED_ID_BASE + k`, so that adding an intruder to a bed does not
 //! renumber the base.
 
@@ -72,18 +72,23 @@ pub fn build_world(scene: &Scene, model: &Model) -> Result<World, BuildError> {
     // mobile particles
     let mut next_id: u32 = 0;
     let mut obstacles = Vec::new();
-    let intruder = scene.intruder.as_ref().map(|i| {
-        let c = DVec3::new(
-            i.x.unwrap_or(0.5 * model.lx),
-            i.y0,
-            i.z.unwrap_or(0.5 * model.lz),
-        );
+    // the intruder, or the intruders of a lattice (`intruder_lattice.rs`)
+    let intruders: Vec<(DVec3, &crate::scene::schema::Intruder)> = scene
+        .intruder
+        .as_ref()
+        .map(|i| {
+            super::intruder_lattice::centres(i, model.lx, model.lz)
+                .into_iter()
+                .map(|c| (crate::state::wrap_point(c, model.lx, model.lz), i))
+                .collect()
+        })
+        .unwrap_or_default();
+    for (c, i) in &intruders {
         obstacles.push(Obstacle {
-            centre: c,
+            centre: *c,
             radius: 0.5 * i.diameter,
         });
-        (c, i)
-    });
+    }
     for p in &scene.particles {
         let s = species_index(scene, &p.species)
             .ok_or_else(|| BuildError(format!("unknown species {}", p.species)))?;
@@ -152,7 +157,7 @@ pub fn build_world(scene: &Scene, model: &Model) -> Result<World, BuildError> {
         ));
         next_id += 1;
     }
-    if let Some((c, i)) = intruder {
+    for (c, i) in intruders {
         let s = model.intruder_species.unwrap_or(0);
         world.spawn((
             ParticleId(next_id),
@@ -169,6 +174,7 @@ pub fn build_world(scene: &Scene, model: &Model) -> Result<World, BuildError> {
                 y0: i.y0,
             },
         ));
+        next_id += 1;
     }
     for (k, (s, x)) in glued.into_iter().enumerate() {
         world.spawn((

@@ -13,7 +13,7 @@ use crate::state::{State, wrap_point};
 use glam::DVec3;
 
 /// What an insertion did.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct Insertion {
     /// Ids of the bed particles moved to the surface.
     pub moved: Vec<u32>,

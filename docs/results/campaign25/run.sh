@@ -1,0 +1,51 @@
+#!/bin/sh
+# The θ = 25° campaign of issue 27 (docs/validation.md): four sweeps from one developed
+# chute25 flow, in two lanes of one core each, each sweep resumable (run this script again
+# after an interruption: finished cases are skipped, interrupted ones resume from their
+# checkpoints). Results (small text files only) are copied to docs/results/campaign25/<sweep>/
+# as each sweep finishes; the run folders and checkpoints stay in WORK.
+#
+#   sh docs/results/campaign25/run.sh BIN WORK
+#
+# BIN: a granlift binary built from one named commit (recorded in every summary.json under
+# provenance.git_commit); WORK: the run folders and the shared cache of developed flows.
+set -eu
+BIN=${1:?usage: run.sh BIN WORK}
+WORK=${2:?usage: run.sh BIN WORK}
+HERE=$(cd "$(dirname "$0")" && pwd)
+REPO=$(cd "$HERE/../../.." && pwd)
+mkdir -p "$WORK"
+
+# copy a finished sweep's results into the repository
+collect() {
+    s=$1
+    dst="$HERE/$s"
+    mkdir -p "$dst"
+    for f in "$WORK/$s"/sweep.csv "$WORK/$s"/sweep_seeds.csv "$WORK/$s"/lift_*.json "$WORK/$s"/*.svg "$WORK/$s"/missing.txt; do
+        [ -f "$f" ] && cp "$f" "$dst/"
+    done
+    for c in "$WORK/$s"/case_* "$WORK/$s"/ref_*; do
+        [ -f "$c/summary.json" ] || continue
+        mkdir -p "$dst/$(basename "$c")"
+        cp "$c/summary.json" "$dst/$(basename "$c")/"
+    done
+}
+
+lane() {
+    for s in "$@"; do
+        echo "$(date -u +%FT%TZ) start $s"
+        rc=0
+        nice -n 19 "$BIN" sweep "$REPO/scenes/sweeps/campaign25/$s.ron" --out "$WORK/$s" \
+            --cache "$WORK/cache" --jobs 1 --threads 1 --quiet || rc=$?
+        collect "$s"
+        if [ "$rc" -ne 0 ]; then
+            echo "$(date -u +%FT%TZ) stopped $s (exit $rc)"
+            return 1
+        fi
+        echo "$(date -u +%FT%TZ) done $s"
+    done
+}
+
+lane fig7_large fig7_small > "$WORK/lane1.log" 2>&1 &
+lane fig12 fig8 > "$WORK/lane2.log" 2>&1 &
+wait
