@@ -109,21 +109,34 @@ impl Sim {
                 sim.state.glued.len()
             )));
         }
-        sim.state = ck.state.clone();
+        sim.restore(ck.state.clone(), ck, &ck.history);
+        sim.sync_world();
+        sim.timers.reset();
+        Ok(sim)
+    }
+
+    /// Continue exactly where a checkpoint left off: its state, its neighbour lists (the
+    /// contact histories `history`, by id, and the list's build bookkeeping) and the spring
+    /// force. Shared by [`Sim::from_checkpoint`] and a [`Sim::warm_start`] that inserts
+    /// nothing, so that both resume bit for bit.
+    fn restore(
+        &mut self,
+        st: State,
+        ck: &crate::output::checkpoint::Checkpoint,
+        history: &[(u32, u32, glam::DVec3)],
+    ) {
+        self.state = st;
         let c = ck.meta.common;
-        sim.lists.restore(
-            &sim.state,
-            &sim.model,
-            &ck.history,
+        self.lists.restore(
+            &self.state,
+            &self.model,
+            history,
             ck.meta.rebuilds,
             ck.meta.last_build_step,
             glam::DVec3::new(c[0], c[1], c[2]),
             ck.meta.advect.clone(),
         );
-        sim.spring_force = ck.meta.spring_force;
-        sim.sync_world();
-        sim.timers.reset();
-        Ok(sim)
+        self.spring_force = ck.meta.spring_force;
     }
 
     /// A simulation of `scene` starting from the state of another run (`--from`): the
@@ -171,6 +184,7 @@ impl Sim {
             .collect();
         st.glued.id = fresh_glued;
         match missing.is_empty() {
+            true => sim.restore(st, ck, &history),
             false => {
                 let sp = sim.model.intruder_species.unwrap_or(0);
                 let i = sim
@@ -199,20 +213,6 @@ impl Sim {
                 sim.lists
                     .rebuild_with_history(&mut sim.state, &sim.model, &history);
                 crate::schedule::prime(&mut sim);
-            }
-            true => {
-                sim.state = st;
-                let c = ck.meta.common;
-                sim.lists.restore(
-                    &sim.state,
-                    &sim.model,
-                    &history,
-                    ck.meta.rebuilds,
-                    ck.meta.last_build_step,
-                    glam::DVec3::new(c[0], c[1], c[2]),
-                    ck.meta.advect.clone(),
-                );
-                sim.spring_force = ck.meta.spring_force;
             }
         }
         sim.sync_world();

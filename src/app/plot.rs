@@ -72,32 +72,34 @@ fn bounds(f: &Figure) -> (f64, f64, f64, f64) {
     (x0 - px, x1 + px, y0 - py, y1 + py)
 }
 
-/// Draw a figure to an SVG file.
+/// Draw a figure to an SVG file: the chart on the left, the legend beside it (outside the
+/// data), fonts sized to stay legible when the figure is scaled to a journal column
+/// (8.5 cm wide: the 860 px canvas at about 1/10 scale keeps 17 px labels near 7 pt).
 pub fn draw(path: &Path, f: &Figure) -> Result<(), String> {
-    let root = SVGBackend::new(path, (720, 520)).into_drawing_area();
+    let root = SVGBackend::new(path, (860, 500)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| e.to_string())?;
+    let (plot_area, legend_area) = root.split_horizontally(580);
     let (x0, x1, y0, y1) = bounds(f);
-    let mut chart = ChartBuilder::on(&root)
-        .caption(&f.title, ("sans-serif", 20))
-        .margin(15)
-        .x_label_area_size(45)
-        .y_label_area_size(70)
+    let mut chart = ChartBuilder::on(&plot_area)
+        .caption(&f.title, ("sans-serif", 19))
+        .margin(12)
+        .x_label_area_size(52)
+        .y_label_area_size(78)
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(|e| e.to_string())?;
     chart
         .configure_mesh()
         .x_desc(&f.x_label)
         .y_desc(&f.y_label)
-        .label_style(("sans-serif", 14))
+        .axis_desc_style(("sans-serif", 18))
+        .label_style(("sans-serif", 16))
+        .light_line_style(RGBColor(235, 235, 235))
         .draw()
         .map_err(|e| e.to_string())?;
     for s in &f.series {
         match s {
             Series::Points {
-                label,
-                xy,
-                color,
-                filled,
+                xy, color, filled, ..
             } => {
                 let c = *color;
                 let pts: Vec<(f64, f64, f64)> = xy
@@ -107,12 +109,17 @@ pub fn draw(path: &Path, f: &Figure) -> Result<(), String> {
                     .collect();
                 for &(x, y, e) in &pts {
                     if e > 0.0 {
-                        chart
-                            .draw_series(std::iter::once(PathElement::new(
-                                vec![(x, y - e), (x, y + e)],
-                                c,
-                            )))
-                            .map_err(|e| e.to_string())?;
+                        // the error bar with caps
+                        let cap = 0.008 * (x1 - x0);
+                        for seg in [
+                            vec![(x, y - e), (x, y + e)],
+                            vec![(x - cap, y - e), (x + cap, y - e)],
+                            vec![(x - cap, y + e), (x + cap, y + e)],
+                        ] {
+                            chart
+                                .draw_series(std::iter::once(PathElement::new(seg, c)))
+                                .map_err(|e| e.to_string())?;
+                        }
                     }
                 }
                 let style = if *filled {
@@ -122,15 +129,10 @@ pub fn draw(path: &Path, f: &Figure) -> Result<(), String> {
                 };
                 chart
                     .draw_series(pts.iter().map(|&(x, y, _)| Circle::new((x, y), 5, style)))
-                    .map_err(|e| e.to_string())?
-                    .label(label.clone())
-                    .legend(move |(x, y)| Circle::new((x + 10, y), 5, style));
+                    .map_err(|e| e.to_string())?;
             }
             Series::Line {
-                label,
-                xy,
-                color,
-                dashed,
+                xy, color, dashed, ..
             } => {
                 let c = *color;
                 let pts: Vec<(f64, f64)> = xy
@@ -141,27 +143,87 @@ pub fn draw(path: &Path, f: &Figure) -> Result<(), String> {
                 if *dashed {
                     chart
                         .draw_series(DashedLineSeries::new(pts, 8, 5, c.stroke_width(2)))
-                        .map_err(|e| e.to_string())?
-                        .label(label.clone())
-                        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c));
+                        .map_err(|e| e.to_string())?;
                 } else {
                     chart
                         .draw_series(LineSeries::new(pts, c.stroke_width(2)))
-                        .map_err(|e| e.to_string())?
-                        .label(label.clone())
-                        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c));
+                        .map_err(|e| e.to_string())?;
                 }
             }
         }
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 13))
-        .draw()
-        .map_err(|e| e.to_string())?;
+    draw_legend(&legend_area, f)?;
     root.present().map_err(|e| e.to_string())
+}
+
+/// The legend in its own area right of the chart: one row per series, its marker or line
+/// and its label (long labels wrap at about 28 characters).
+fn draw_legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    f: &Figure,
+) -> Result<(), String> {
+    let font = ("sans-serif", 15).into_font();
+    let mut y = 60i32;
+    for s in &f.series {
+        let (label, color) = match s {
+            Series::Points { label, color, .. } | Series::Line { label, color, .. } => {
+                (label, *color)
+            }
+        };
+        match s {
+            Series::Points { filled, .. } => {
+                let style = if *filled {
+                    color.filled()
+                } else {
+                    color.stroke_width(2)
+                };
+                area.draw(&Circle::new((22, y), 5, style))
+                    .map_err(|e| e.to_string())?;
+            }
+            Series::Line { dashed, .. } => {
+                let pts = if *dashed {
+                    vec![(8, y), (18, y)]
+                } else {
+                    vec![(8, y), (36, y)]
+                };
+                area.draw(&PathElement::new(pts, color.stroke_width(2)))
+                    .map_err(|e| e.to_string())?;
+                if *dashed {
+                    area.draw(&PathElement::new(
+                        vec![(26, y), (36, y)],
+                        color.stroke_width(2),
+                    ))
+                    .map_err(|e| e.to_string())?;
+                }
+            }
+        }
+        for line in wrap(label, 28) {
+            area.draw(&Text::new(line, (46, y - 8), font.clone()))
+                .map_err(|e| e.to_string())?;
+            y += 19;
+        }
+        y += 9;
+    }
+    Ok(())
+}
+
+/// Split a label into lines of at most about `width` characters at spaces.
+fn wrap(s: &str, width: usize) -> Vec<String> {
+    let mut out = vec![];
+    let mut line = String::new();
+    for w in s.split(' ') {
+        if !line.is_empty() && line.chars().count() + 1 + w.chars().count() > width {
+            out.push(std::mem::take(&mut line));
+        }
+        if !line.is_empty() {
+            line.push(' ');
+        }
+        line.push_str(w);
+    }
+    if !line.is_empty() {
+        out.push(line);
+    }
+    out
 }
 
 const DEM: RGBColor = RGBColor(0, 0, 0);
@@ -209,10 +271,13 @@ pub fn plot_sweep(out: &Path, rs: &[LiftResult]) -> Result<Vec<String>, String> 
                 filled: true,
             },
             Series::Points {
-                label: "Eq. (32), measured ΔT/T0, ΔP/P0".into(),
+                label: "Eq. (32) from the measured ΔT/T0, ΔP/P0, ± SE".into(),
                 xy: unit
                     .iter()
-                    .filter_map(|r| r.eq33.map(|l| (r.d_over_dp, l, 0.0)))
+                    .filter_map(|r| {
+                        r.eq33
+                            .map(|l| (r.d_over_dp, l, r.eq33_avg.map_or(0.0, |a| a.se)))
+                    })
                     .collect(),
                 color: MODEL,
                 filled: false,
@@ -248,7 +313,7 @@ pub fn plot_sweep(out: &Path, rs: &[LiftResult]) -> Result<Vec<String>, String> 
                 dashed: false,
             },
             Series::Line {
-                label: format!("continuum limit φ = {phi:.3}"),
+                label: format!("continuum limit φ = {phi:.3} (paper: φ ≈ 0.55)"),
                 xy: vec![(lo.min(1.0), phi), (hi, phi)],
                 color: GREY,
                 dashed: true,
