@@ -87,8 +87,11 @@ pub fn draw(path: &Path, f: &Figure) -> Result<(), String> {
         .y_label_area_size(78)
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(|e| e.to_string())?;
+    let (fx, fy) = (tick_format(x1 - x0), tick_format(y1 - y0));
     chart
         .configure_mesh()
+        .x_label_formatter(&|v| fx(*v))
+        .y_label_formatter(&|v| fy(*v))
         .x_desc(&f.x_label)
         .y_desc(&f.y_label)
         .axis_desc_style(("sans-serif", 18))
@@ -205,6 +208,28 @@ fn draw_legend<DB: DrawingBackend>(
         y += 9;
     }
     Ok(())
+}
+
+/// Tick labels for an axis spanning `span`: fixed with enough decimals for spans from 0.01
+/// to 1e5, scientific outside (a temperature of 1e-7 J must not print as 0.0).
+fn tick_format(span: f64) -> impl Fn(f64) -> String {
+    let sci = !(1e-2..1e5).contains(&span.abs());
+    let decimals = if span.abs() >= 10.0 {
+        0
+    } else {
+        (1.0 - span.abs().log10().floor()).clamp(1.0, 4.0) as usize
+    };
+    move |v: f64| {
+        if sci {
+            if v == 0.0 {
+                "0".to_string()
+            } else {
+                format!("{v:.1e}")
+            }
+        } else {
+            format!("{v:.decimals$}")
+        }
+    }
 }
 
 /// Split a label into lines of at most about `width` characters at spaces.
@@ -547,7 +572,74 @@ pub fn plot_sweep(out: &Path, rs: &[LiftResult]) -> Result<Vec<String>, String> 
     Ok(files)
 }
 
-/// The figures of a run folder: Fig. 5 (profiles) and Fig. 11 (pressure histogram).
+/// Fig. 3 from a run's `w_study.csv`: σ_yy and T at one height against the CG radius w.
+/// The paper: σ_yy rises with w for w < d_p and is constant beyond; T grows about as w²
+/// (T ~ γ̇² w²), shown by the least-squares c w² through the points with w ≥ d_p.
+fn plot_w_study(dir: &Path, d_p: f64, files: &mut Vec<String>) -> Result<(), String> {
+    let Some(tab) = Table::read_if_present(&dir.join("w_study.csv"))? else {
+        return Ok(());
+    };
+    let (w, syy, t) = (
+        tab.column("w_m")?,
+        tab.column("syy_pa")?,
+        tab.column("temperature_j")?,
+    );
+    let wd: Vec<f64> = w.iter().map(|w| w / d_p).collect();
+    let points = |v: &[f64]| -> Vec<(f64, f64, f64)> {
+        wd.iter().zip(v).map(|(&x, &y)| (x, y, 0.0)).collect()
+    };
+    draw(
+        &dir.join("fig3a_syy_vs_w.svg"),
+        &Figure {
+            title: "Fig. 3a: σ_yy against the CG radius".into(),
+            x_label: "w / d_p".into(),
+            y_label: "σ_yy [Pa]".into(),
+            series: vec![Series::Points {
+                label: "DEM, Eq. (10), Heaviside sphere (no SE)".into(),
+                xy: points(&syy),
+                color: DEM,
+                filled: true,
+            }],
+        },
+    )?;
+    files.push("fig3a_syy_vs_w.svg".into());
+    // c = Σ T w² / Σ w⁴ over w ≥ d_p
+    let (num, den) = wd
+        .iter()
+        .zip(&t)
+        .filter(|(x, _)| **x >= 1.0)
+        .fold((0.0, 0.0), |(a, b), (x, y)| (a + y * x * x, b + x.powi(4)));
+    let mut series = vec![Series::Points {
+        label: "DEM, Eq. (11) (no SE)".into(),
+        xy: points(&t),
+        color: DEM,
+        filled: true,
+    }];
+    if den > 0.0 {
+        let c = num / den;
+        let hi = wd.iter().copied().fold(0.0, f64::max);
+        series.push(Series::Line {
+            label: "c (w/d_p)², fitted for w ≥ d_p".into(),
+            xy: smooth(0.0, hi, |x| c * x * x),
+            color: MODEL,
+            dashed: true,
+        });
+    }
+    draw(
+        &dir.join("fig3b_temperature_vs_w.svg"),
+        &Figure {
+            title: "Fig. 3b: T against the CG radius".into(),
+            x_label: "w / d_p".into(),
+            y_label: "T [J]".into(),
+            series,
+        },
+    )?;
+    files.push("fig3b_temperature_vs_w.svg".into());
+    Ok(())
+}
+
+/// The figures of a run folder: Fig. 3 (the w study), Fig. 5 (profiles) and Fig. 11
+/// (pressure histogram).
 pub fn plot_run(dir: &Path) -> Result<Vec<String>, String> {
     let mut files = vec![];
     // every file is optional (a run writes what its scene asks for), but one that is there
@@ -572,6 +664,7 @@ pub fn plot_run(dir: &Path) -> Result<Vec<String>, String> {
         let model = crate::scene::resolve(scene);
         let (d_p, rho) = (model.d_ref, model.rho_ref);
         let gy = model.gravity.y.abs();
+        plot_w_study(dir, d_p, &mut files)?;
         let col = |n: &str| h.iter().position(|x| x == n);
         let get = |k: Option<usize>| -> Vec<(f64, f64)> {
             k.map(|k| {
