@@ -9,12 +9,13 @@
 //!   points, combined by the same reading (like for like with a probe centred on a particle);
 //! - `hydrostatic`: ρ_p φ g_y (h_c − y0) from the reference run's φ and h_c (no SE).
 //!
-//! Every mean carries its block-averaging SE (`stats::block_average`; NaN below 32 samples).
+//! Every mean carries its SE from the integrated autocorrelation time (`stats::average`, the
+//! estimator of every other number; NaN below 32 samples).
 //! The intruder and reference runs are independent, so a ratio (P1 − P0)/P0 has
 //! SE² = (SE1/P0)² + (P1 SE0/P0²)².
 
 use super::experiment::read_csv;
-use super::stats::block_average;
+use super::stats::average;
 use crate::probe::readings::{Kinetic, Reading, Split};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -27,10 +28,14 @@ pub struct Estimate {
 }
 
 impl Estimate {
-    /// Mean and block-averaging SE of a series.
+    /// Mean and SE of a series (s sqrt(2τ/N), τ the integrated autocorrelation time in
+    /// samples: [`average`] with a unit sample interval).
     pub fn of(x: &[f64]) -> Estimate {
-        match block_average(x) {
-            Some((m, se, _, _)) => Estimate { value: m, se },
+        match average(x, 1.0) {
+            Some(a) => Estimate {
+                value: a.mean,
+                se: a.se,
+            },
             None if !x.is_empty() => Estimate {
                 value: x.iter().sum::<f64>() / x.len() as f64,
                 se: f64::NAN,
