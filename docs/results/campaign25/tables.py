@@ -10,6 +10,7 @@ method); the models' predictions; the lattice and its smallest surface gap. An e
 a number that was not measured.
 """
 import csv
+import json
 import math
 import os
 import sys
@@ -82,12 +83,48 @@ def table(name, rows):
     print()
 
 
+def chosen_table(name, folder):
+    """Delta P/P0 and Delta T/T0 under the chosen reading (Eq. 10 as written against P0, T0
+    centred on bed particles, docs/delta-p.md) from the cases' lift_*.json, with the three
+    P0s."""
+    rows = []
+    for fn in sorted(os.listdir(folder)):
+        if fn.startswith("lift_") and fn.endswith(".json"):
+            with open(os.path.join(folder, fn)) as f:
+                rows.append(json.load(f))
+    if not rows:
+        return
+    rows.sort(key=lambda r: (r.get("y0_m", 0), r.get("rho_i_over_rho_p", 0), r.get("d_over_dp", 0)))
+    print(f"### {name}: ΔP/P0 and ΔT/T0 under the chosen reading\n")
+    print("| d_I/d_p | ρ_I/ρ_p | y0 [m] | ΔP/P0 ± SE | ΔT/T0 ± SE | P0 centred [Pa] | P0 fixed point [Pa] | P0 hydrostatic [Pa] | P1 [Pa] |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for r in rows:
+        d = r.get("delta_p") or {}
+        e = lambda k: d.get(k) or {}
+        def v(x):
+            return "" if x.get("value") is None else (
+                f"{x['value']:.3f} ± {x['se']:.3f}" if x.get("se") is not None else f"{x['value']:.3f}")
+        eq10 = next((x for x in d.get("readings", []) if x.get("reading") == "all/bed/sphere"), {})
+        p0c = eq10.get("p0_centred_pa") or {}
+        hyd = r.get("p0_hydrostatic_pa")
+        print("| " + " | ".join([
+            f"{r['d_over_dp']:.1f}", f"{r['rho_i_over_rho_p']:.3f}", f"{r['y0_m']:.3f}",
+            v(e("dp_over_p0")), v(e("dt_over_t0")),
+            "" if p0c.get("value") is None else f"{p0c['value']:.0f} ± {p0c['se']:.0f}",
+            "" if e("p0_point_pa").get("value") is None else f"{e('p0_point_pa')['value']:.0f} ± {e('p0_point_pa')['se']:.0f}",
+            "" if hyd is None else f"{hyd:.0f}",
+            f"{r.get('p1_pa', float('nan')):.0f}",
+        ]) + " |")
+    print()
+
+
 def main():
     root = sys.argv[1] if len(sys.argv) > 1 else os.path.dirname(os.path.abspath(__file__))
     for name in sorted(os.listdir(root)):
         p = os.path.join(root, name, "sweep.csv")
         if os.path.isfile(p):
             table(name, read(p))
+            chosen_table(name, os.path.join(root, name))
 
 
 if __name__ == "__main__":
