@@ -1,6 +1,7 @@
 //! docs/scenes.md cannot drift from the schema: every field of every struct and enum
-//! variant of `src/scene/schema.rs`, and every field of the sweep file (`src/app/sweep.rs`),
-//! is named in it as `` `field` `` or inside a `Type(field, ...)` signature.
+//! variant of the schema (`src/scene/schema/`), and every field of the sweep file
+//! (`src/app/sweep.rs`), is named in it as `` `field` `` or inside a `Type(field, ...)`
+//! signature.
 
 use std::path::Path;
 
@@ -48,7 +49,19 @@ fn named(doc: &str, field: &str) -> bool {
 #[test]
 fn every_schema_field_is_in_docs_scenes_md() {
     let doc = read("docs/scenes.md");
-    let schema = fields(&read("src/scene/schema.rs"));
+    // the schema's files, one per section, in name order
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("src/scene/schema");
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "rs"))
+        .collect();
+    files.sort();
+    let all: String = files
+        .iter()
+        .map(|p| std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display())))
+        .collect();
+    let schema = fields(&all);
     assert!(
         schema.len() > 60,
         "only {} schema fields found",
