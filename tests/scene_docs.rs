@@ -1,6 +1,6 @@
 //! docs/scenes.md cannot drift from the schema: every field of every struct and enum
 //! variant of the schema (`src/scene/schema/`), and every field of the sweep file
-//! (`src/app/sweep.rs`), is named in it as `` `field` `` or inside a `Type(field, ...)`
+//! (`src/app/sweep/file.rs`), is named in it as `` `field` `` or inside a `Type(field, ...)`
 //! signature.
 
 use std::path::Path;
@@ -73,7 +73,7 @@ fn every_schema_field_is_in_docs_scenes_md() {
             "{must} not found by the scan"
         );
     }
-    let sweep_src = read("src/app/sweep.rs");
+    let sweep_src = read("src/app/sweep/file.rs");
     let start = sweep_src
         .find("pub struct Sweep {")
         .expect("the Sweep struct");
