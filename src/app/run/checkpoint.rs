@@ -1,0 +1,67 @@
+//! Writing the checkpoint: the state, the contact histories, the list criterion's state,
+//! the lengths of the append-only outputs (cut back to them on resume) and the observers'
+//! accumulators, written atomically; then the files that are derived from the accumulators
+//! (`profiles.csv`, the probe files), so that the folder is consistent with its checkpoint.
+
+use super::profiles::write_profiles;
+use super::{RunError, Runner, io};
+use crate::output::atomic::write_atomic;
+use crate::output::checkpoint::{self, CheckpointMeta, scene_hash};
+
+impl Runner<'_> {
+    pub(super) fn checkpoint(&mut self, wall_session: f64) -> Result<(), RunError> {
+        let streams = self.streams.lengths().map_err(io("syncing outputs"))?;
+        let history = self.sim.lists.export_history(&self.sim.state);
+        let c = self.sim.lists.criterion_state();
+        let mut obs = self.obs.clone();
+        obs.wall_before += wall_session;
+        let meta = CheckpointMeta {
+            version: checkpoint::VERSION,
+            scene_hash: scene_hash(&self.scene),
+            step: self.sim.state.step,
+            n: self.sim.state.n(),
+            n_small: self.sim.state.n_small,
+            n_glued: self.sim.state.glued.len(),
+            n_history: history.len(),
+            rebuilds: self.sim.lists.rebuilds,
+            last_build_step: self.sim.lists.last_build_step,
+            common: [c.x, c.y, c.z],
+            advect: self.sim.lists.advect.clone(),
+            spring_force: self.sim.spring_force,
+            streams,
+            observers: serde_json::to_value(&obs).unwrap_or_default(),
+            wall_s: obs.wall_before,
+            image: Vec::new(),
+        };
+        let bytes = checkpoint::encode(&meta, &self.sim.state, &history);
+        write_atomic(&self.opts.out.join("checkpoint.bin"), &bytes)
+            .map_err(io("writing checkpoint"))?;
+        self.write_observations()
+    }
+
+    /// Profiles and probe files, from the accumulators as they are now.
+    fn write_observations(&self) -> Result<(), RunError> {
+        if let Some(slab) = &self.obs.slab {
+            write_profiles(
+                &self.opts.out,
+                &self.scene,
+                &self.sim,
+                slab,
+                self.obs.probes.cg.as_ref(),
+            )
+            .map_err(io("writing profiles.csv"))?;
+        }
+        let bin = self
+            .scene
+            .probes
+            .point
+            .as_ref()
+            .map(|p| p.histogram_bin_pa)
+            .unwrap_or(50.0);
+        self.obs
+            .probes
+            .write(&self.opts.out, &self.scene, bin)
+            .map_err(io("writing probe files"))?;
+        Ok(())
+    }
+}

@@ -1,0 +1,144 @@
+//! `tether.csv`: the tethered intruder's series, one row every `output.tether_every` steps.
+//! A single intruder: t, y and the spring force F_s,y = −k_s (y − y0) at the height it was
+//! computed at. A lattice of N intruders: the per-sample means over the N under the single
+//! intruder's names (what the lift evaluation and the adaptive stop read), the smallest
+//! surface gap (periodic minimum image), then every intruder's height and spring force.
+
+use super::streams::header_comments;
+use super::{RunError, RunOptions, io};
+use crate::output::csv::CsvStream;
+use crate::scene::schema::Scene;
+use crate::sim::Sim;
+
+/// Create `tether.csv` with its header when the scene has an intruder (or a lattice).
+pub(super) fn create(
+    scene: &Scene,
+    sim: &Sim,
+    opts: &RunOptions,
+) -> Result<Option<CsvStream>, RunError> {
+    let s = if sim.tethers.len() > 1 {
+        Some(
+            CsvStream::create(
+                &opts.out.join("tether.csv"),
+                &lattice_tether_header(scene, sim),
+                &lattice_tether_columns(sim.tethers.len())
+                    .iter()
+                    .map(String::as_str)
+                    .collect::<Vec<_>>(),
+            )
+            .map_err(io("creating tether.csv"))?,
+        )
+    } else if let Some(t) = sim.tethers.first() {
+        Some(
+            CsvStream::create(
+                &opts.out.join("tether.csv"),
+                &header_comments(
+                    scene,
+                    sim,
+                    "tether",
+                    &[
+                        (
+                            "spring",
+                            &format!("F_s = -k_s (y - y0), k_s = {} N/m, y0 = {} m", t.k_s, t.y0),
+                        ),
+                        ("y_m", "intruder height [m]"),
+                        ("spring_force_n", "F_s,y [N]"),
+                    ],
+                ),
+                &["t_s", "y_m", "spring_force_n"],
+            )
+            .map_err(io("creating tether.csv"))?,
+        )
+    } else {
+        None
+    };
+    Ok(s)
+}
+
+/// Reopen `tether.csv`, cut back to its checkpointed length.
+pub(super) fn reopen(
+    sim: &Sim,
+    opts: &RunOptions,
+    len: &dyn Fn(&str) -> u64,
+) -> Result<Option<CsvStream>, RunError> {
+    let s = if sim.tethers.is_empty() {
+        None
+    } else {
+        Some(
+            CsvStream::resume(&opts.out.join("tether.csv"), len("tether.csv"))
+                .map_err(io("reopening tether.csv"))?,
+        )
+    };
+    Ok(s)
+}
+
+/// The columns of the tether.csv of an intruder lattice: the per-sample means over the N
+/// intruders under the single intruder's names (what the lift evaluation and the adaptive
+/// stop read), the smallest surface gap, then every intruder's height and spring force.
+fn lattice_tether_columns(n: usize) -> Vec<String> {
+    let mut c: Vec<String> = ["t_s", "y_m", "spring_force_n", "min_gap_m"]
+        .into_iter()
+        .map(String::from)
+        .collect();
+    c.extend((1..=n).map(|k| format!("y_m_{k}")));
+    c.extend((1..=n).map(|k| format!("spring_force_n_{k}")));
+    c
+}
+
+fn lattice_tether_header(scene: &Scene, sim: &Sim) -> Vec<String> {
+    let t = sim.tethers[0];
+    let n = sim.tethers.len();
+    header_comments(
+        scene,
+        sim,
+        "tether",
+        &[
+            (
+                "spring",
+                &format!(
+                    "F_s = -k_s (y - y0) on each of {n} intruders (lattice), k_s = {} N/m, y0 = {} m",
+                    t.k_s, t.y0
+                ),
+            ),
+            ("y_m", "mean height of the intruders [m]"),
+            (
+                "spring_force_n",
+                "mean F_s,y over the intruders [N] (the series the lift and its SE come from)",
+            ),
+            (
+                "min_gap_m",
+                "smallest surface-to-surface distance between two intruders, periodic minimum image [m]",
+            ),
+            ("y_m_k", "height of intruder k (ids in order) [m]"),
+            ("spring_force_n_k", "F_s,y on intruder k [N]"),
+        ],
+    )
+}
+
+/// One row of a lattice's tether.csv (see [`lattice_tether_columns`]).
+pub(super) fn lattice_tether_row(sim: &Sim) -> Vec<String> {
+    let each = &sim.tether_each;
+    let n = each.len().max(1) as f64;
+    let (fs, y) = each
+        .iter()
+        .fold((0.0, 0.0), |(a, b), &(f, y)| (a + f, b + y));
+    let spheres: Vec<(glam::DVec3, f64)> = sim
+        .tethers
+        .iter()
+        .map(|t| {
+            let s = sim.state.slot_of_id[t.id as usize] as usize;
+            (sim.state.kin[s].x, sim.state.radius[s])
+        })
+        .collect();
+    let gap = crate::world::intruder_lattice::min_surface_gap(&spheres, sim.model.lx, sim.model.lz)
+        .unwrap_or(f64::INFINITY);
+    let mut row = vec![
+        format!("{:.10e}", sim.time()),
+        format!("{:e}", y / n),
+        format!("{:e}", fs / n),
+        format!("{gap:e}"),
+    ];
+    row.extend(each.iter().map(|&(_, y)| format!("{y:e}")));
+    row.extend(each.iter().map(|&(f, _)| format!("{f:e}")));
+    row
+}
