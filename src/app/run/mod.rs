@@ -2,16 +2,16 @@
 //! checkpoints at a wall-clock cadence, at SIGINT and at the end.
 //!
 //! This module holds the entry ([`run`]), its options and its failure type, and the
-//! [`Runner`] that the concept files below share:
-//! - [`start`], a fresh run, a run `--from` another's state, or a resume from the checkpoint;
-//! - [`step_loop`], the step loop only (fusion choice, signals, watchdog, adaptive stop,
+//! `Runner` that the concept files below share:
+//! - `start.rs`, a fresh run, a run `--from` another's state, or a resume from the checkpoint;
+//! - `step_loop.rs`, the step loop only (fusion choice, signals, watchdog, adaptive stop,
 //!   progress);
-//! - [`observe`], what the loop observes at the end of a step, and the accumulators a
+//! - `observe.rs`, what the loop observes at the end of a step, and the accumulators a
 //!   checkpoint carries;
-//! - [`checkpoint`], writing the checkpoint and the files derived from the accumulators;
-//! - [`summary`], `summary.json`;
-//! - the output streams, one file per format with its header writer: [`streams`] (the set
-//!   and the common header), [`thermo`], [`tether`], [`dump`], [`contacts`], [`profiles`].
+//! - `checkpoint.rs`, writing the checkpoint and the files derived from the accumulators;
+//! - `summary.rs`, `summary.json`;
+//! - the output streams, one file per format with its header writer: `streams.rs` (the set
+//!   and the common header), `thermo.rs`, `tether.rs`, `dump.rs`, `contacts.rs`, `profiles.rs`.
 
 mod checkpoint;
 mod contacts;

@@ -13,10 +13,10 @@
 //! one (a checkpoint, no complete summary) continues with `--resume`. Results: `sweep.csv`
 //! (one row per case), `lift_<case>.json`, and the figures (`granlift plot`).
 //!
-//! The concepts, one file each: [`file`] (the sweep file's schema, loading and validation),
-//! [`cases`] (the cases and the scenes derived for them: developing, reference and case
-//! runs), [`plan`] (every task of a sweep and when one is finished), [`jobs`] (running tasks
-//! as subprocesses), [`collect`] (evaluating the finished cases) and [`table`] (`sweep.csv`
+//! The concepts, one file each: `file.rs` (the sweep file's schema, loading and validation),
+//! `cases.rs` (the cases and the scenes derived for them: developing, reference and case
+//! runs), `plan.rs` (every task of a sweep and when one is finished), `jobs.rs` (running tasks
+//! as subprocesses), `collect.rs` (evaluating the finished cases) and `table.rs` (`sweep.csv`
 //! and `sweep_seeds.csv`). The plan printout, the task entry and the checks of the derived
 //! scenes are `sweep_plan.rs`, `sweep_task.rs` and `sweep_check.rs` beside this folder.
 

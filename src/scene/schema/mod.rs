@@ -6,9 +6,9 @@
 //! `scene.ron`, so the file in a run folder is always the complete scene as run.
 //!
 //! The sections of a scene, one file each, all re-exported here:
-//! [`domain`] (box and gravity), [`species`], [`contact`], [`bed`], [`bodies`] (particles,
-//! glued particles, rough base, walls), [`intruder`], [`time`], [`neighbour`], [`output`],
-//! [`probes`], [`watchdog`].
+//! `domain.rs` (box and gravity), `species.rs`, `contact.rs`, `bed.rs`, `bodies.rs` (particles,
+//! glued particles, rough base, walls), `intruder.rs`, `time.rs`, `neighbour.rs`, `output.rs`,
+//! `probes.rs`, `watchdog.rs`.
 
 mod bed;
 mod bodies;

@@ -2,10 +2,10 @@
 //! Each issue carries the path of the offending field (to point at its line), what is wrong
 //! and, where there is one, the fix.
 //!
-//! The pass in order: [`ranges`] (every field's own range, one by one; an error there stops
-//! the pass, the derived checks need sane numbers), then [`fit`] (what fits in the box: the
-//! packing, the intruder and its lattice ([`lattice`]), the probe heights) and [`stability`]
-//! (the time step against the contact time of the stiffest pair). [`checker`] collects the
+//! The pass in order: `ranges.rs` (every field's own range, one by one; an error there stops
+//! the pass, the derived checks need sane numbers), then `fit.rs` (what fits in the box: the
+//! packing, the intruder and its lattice (`lattice.rs`), the probe heights) and `stability.rs`
+//! (the time step against the contact time of the stiffest pair). `checker.rs` collects the
 //! issues and holds the range helpers they share.
 
 mod checker;

@@ -52,14 +52,14 @@ pub struct Lists {
     pub grid: CellGrid,
     pub ss: SsList,
     /// Pairs outside the small–small list: first those of small particles with glued
-    /// spheres (by particle), then those of the large spheres ([`build_extra`]).
+    /// spheres (by particle), then those of the large spheres ([`large::build_extra`]).
     pub extra: Vec<ExtraPair>,
     pub extra_hist: Vec<DVec3>,
     /// Per force block (blocks + 1): where its particles' glued pairs start in `extra`; the
     /// last is where the large spheres' pairs start.
     pub glued_start: Vec<u32>,
     /// Particle–wall candidates: first those the force blocks evaluate, by particle, then
-    /// the serial pass's ([`build_walls`]).
+    /// the serial pass's ([`large::build_walls`]).
     pub walls: Vec<WallPair>,
     pub wall_hist: Vec<DVec3>,
     /// Per force block (blocks + 1): where its particles' wall pairs start in `walls`; the

@@ -26,9 +26,9 @@
 //! (sweep jobs, tests) each have their own. A pass started from inside a pass runs all its
 //! parts on the calling thread.
 //!
-//! The files: [`workers`] (the team itself: its threads, a pass, the spin-then-sleep wait),
-//! [`times`] (the pass times), [`items`] (a pass over items with work stealing), [`slices`]
-//! (per-element maps and order-free reductions over a thread's share), [`shared`] (the
+//! The files: `workers.rs` (the team itself: its threads, a pass, the spin-then-sleep wait),
+//! `times.rs` (the pass times), `items.rs` (a pass over items with work stealing), `slices.rs`
+//! (per-element maps and order-free reductions over a thread's share), `shared.rs` (the
 //! padded and shared-pointer helpers that the passes' workspace uses).
 
 mod items;

@@ -18,7 +18,7 @@ pub struct PassTimes {
     pub critical: f64,
     /// Busy time of each thread's parts [s], by thread index.
     pub busy: Vec<f64>,
-    /// Items of [`run_items`] passes done by a thread other than the one whose share they
+    /// Items of [`super::run_items`] passes done by a thread other than the one whose share they
     /// were in.
     pub stolen: u64,
 }
