@@ -417,10 +417,8 @@ fn a_checkpoint_without_advect_profile_starts_cleanly() {
     assert_eq!(r["steps"], 50);
     assert_eq!(r["particles"].as_u64(), Some(ck.state.n() as u64));
     assert!(r["particle_steps_per_s"].as_f64().unwrap() > 0.0);
-    // a small scene fits the caches: no partner prefetch (unless forced for a measurement)
-    if std::env::var_os("GRANLIFT_PREFETCH").is_none() {
-        assert_eq!(r["prefetch"], false);
-    }
+    // a small scene fits the caches: no partner prefetch
+    assert_eq!(r["prefetch"], false);
     let _ = std::fs::remove_dir_all(a);
 }
 
@@ -591,9 +589,7 @@ fn bench_ab_prefetch_reports_both_settings() {
     assert!(s.is_finite() && s > 0.0, "{ab}");
     assert!(ab["off_ms_per_step"].as_f64().unwrap() > 0.0);
     // the run's own setting is reported as it would be without the comparison
-    if std::env::var_os("GRANLIFT_PREFETCH").is_none() {
-        assert_eq!(r["prefetch"], false);
-    }
+    assert_eq!(r["prefetch"], false);
     let o = args(false);
     assert!(o.status.success());
     let text = String::from_utf8_lossy(&o.stdout);

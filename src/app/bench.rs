@@ -46,6 +46,8 @@ pub struct BenchResult {
     /// Whether the contact scan prefetched its partners (large scenes, see
     /// `systems::contact::prefetch`).
     pub prefetch: bool,
+    /// The contact kernel that ran (`avx512f`, `avx2`, `scalar`; `--kernel`).
+    pub kernel: String,
     /// Timed steps whose end of step the contact pass did (one force block per thread, see
     /// `systems::fused_end`).
     pub end_in_contact_steps: u64,
@@ -213,6 +215,7 @@ pub fn bench(sim: &mut Sim, steps: u64, ab_prefetch: bool) -> BenchResult {
         thread_summary: (sim.timers.pass_threads() >= 2).then(|| sim.timers.thread_summary(wall)),
         peak_rss_mb: peak_rss_mb(),
         prefetch: sim.lists.prefetch_on(n),
+        kernel: crate::systems::contact::scan::simd_path().into(),
         end_in_contact_steps: sim.forces.fused_passes - fused0,
         core_round_trip_ns,
         ab_prefetch,

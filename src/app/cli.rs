@@ -202,9 +202,32 @@ pub enum Command {
         /// changes no result).
         #[arg(long)]
         ab_prefetch: bool,
+        /// The contact kernel: `auto` (the widest SIMD this CPU has: avx512f, avx2) or
+        /// `scalar` (the baseline). All give the same bits; for speed measurements.
+        #[arg(long, value_enum, default_value_t = Kernel::Auto)]
+        kernel: Kernel,
+        /// The contact scan's partner prefetch: `auto` (on when one thread's share of the hot
+        /// arrays exceeds 4 L2 caches), `on` or `off`. Changes no result; for measurements.
+        #[arg(long, value_enum, default_value_t = Switch::Auto, conflicts_with = "ab_prefetch")]
+        prefetch: Switch,
         #[command(flatten)]
         args: SceneArgs,
     },
+}
+
+/// `bench --kernel`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Kernel {
+    Auto,
+    Scalar,
+}
+
+/// An `auto|on|off` switch.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Switch {
+    Auto,
+    On,
+    Off,
 }
 
 #[cfg(test)]

@@ -176,8 +176,13 @@ pub fn execute(command: Command) -> Result<(), Failure> {
             tile_from,
             json,
             ab_prefetch,
+            kernel,
+            prefetch,
             args,
         } => {
+            if kernel == crate::app::cli::Kernel::Scalar {
+                crate::systems::contact::scan::force_scalar_kernel();
+            }
             let (mut s, _) = load(&scene, &args.load_options())?;
             if let Some(src) = &tile_from {
                 s = tile::tiled_scene(&s, src).map_err(Failure::input)?;
@@ -185,6 +190,11 @@ pub fn execute(command: Command) -> Result<(), Failure> {
             let r = thread_pool(threads)?
                 .install(|| {
                     let mut sim = bench::prepare(&s, from.as_deref(), warmup)?;
+                    sim.lists.prefetch = match prefetch {
+                        crate::app::cli::Switch::Auto => None,
+                        crate::app::cli::Switch::On => Some(true),
+                        crate::app::cli::Switch::Off => Some(false),
+                    };
                     drop(s);
                     // the tiled particle list has done its job; keep it out of the memory figure
                     sim.scene.particles = Vec::new();

@@ -66,15 +66,9 @@ fn parse_size(s: &str) -> Option<usize> {
 }
 
 /// Whether the scan over `n` particles, on the current number of threads, should prefetch
-/// (`GRANLIFT_PREFETCH=0|1` overrides, for measurements).
+/// (a run's `Lists::prefetch`, set by `granlift bench --prefetch on|off`, overrides it).
 pub fn wanted(n: usize) -> bool {
-    static FORCE: OnceLock<Option<bool>> = OnceLock::new();
-    let force = *FORCE.get_or_init(|| {
-        std::env::var("GRANLIFT_PREFETCH")
-            .ok()
-            .map(|v| v.trim() != "0")
-    });
-    force.unwrap_or_else(|| worth_it(n, crate::systems::team::threads(), l2_bytes()))
+    worth_it(n, crate::systems::team::threads(), l2_bytes())
 }
 
 /// The rule: one thread's share of the hot arrays exceeds 4 L2 caches.

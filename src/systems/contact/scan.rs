@@ -129,7 +129,7 @@ unsafe fn small_block_avx2<L: Law>(c: &Ctx, ss: &SsRefs, i0: usize, i1: usize, o
 }
 
 /// The contact kernel this process runs, as [`simd_level`] chooses it at run time: `avx512f`,
-/// `avx2` or `scalar` (no SIMD extension, or `GRANLIFT_NO_SIMD` set). Recorded in every
+/// `avx2` or `scalar` (no SIMD extension, or `bench --kernel scalar`). Recorded in every
 /// output's provenance.
 pub fn simd_path() -> &'static str {
     match simd_level() {
@@ -139,14 +139,24 @@ pub fn simd_path() -> &'static str {
     }
 }
 
-/// Widest SIMD level of this CPU: 2 AVX-512, 1 AVX2, 0 baseline.
+/// `granlift bench --kernel scalar`: the baseline kernel for the rest of the process (a
+/// measurement switch; every kernel gives the same bits).
+static SCALAR_ONLY: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Run the baseline (scalar) kernel from now on, whatever the CPU offers.
+pub fn force_scalar_kernel() {
+    SCALAR_ONLY.store(true, std::sync::atomic::Ordering::Relaxed);
+}
+
+/// SIMD level of the kernel: 2 AVX-512, 1 AVX2, 0 baseline (the CPU's widest, unless
+/// [`force_scalar_kernel`] was called).
 pub(super) fn simd_level() -> u8 {
     use std::sync::OnceLock;
     static LEVEL: OnceLock<u8> = OnceLock::new();
+    if SCALAR_ONLY.load(std::sync::atomic::Ordering::Relaxed) {
+        return 0;
+    }
     *LEVEL.get_or_init(|| {
-        if std::env::var_os("GRANLIFT_NO_SIMD").is_some() {
-            return 0;
-        }
         #[cfg(target_arch = "x86_64")]
         {
             if std::arch::is_x86_feature_detected!("avx512f") {
