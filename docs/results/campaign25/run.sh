@@ -28,6 +28,11 @@ collect() {
         [ -f "$c/summary.json" ] || continue
         mkdir -p "$dst/$(basename "$c")"
         cp "$c/summary.json" "$dst/$(basename "$c")/"
+        # a reference run's profiles, w study, histogram and thermo (small); its probe.csv and
+        # a case's tether.csv are megabytes and stay in WORK
+        for f in profiles.csv w_study.csv probe_histogram.csv thermo.csv scene.ron; do
+            case "$c" in *ref_*) [ -f "$c/$f" ] && cp "$c/$f" "$dst/$(basename "$c")/" ;; esac
+        done
     done
 }
 
