@@ -110,6 +110,64 @@ fn an_interrupted_sweep_resumes_to_the_same_table() {
         3,
         "header and two cases"
     );
+    // `--collect` rebuilds the table from the finished cases and runs nothing; with one
+    // case's summary gone that case is listed in missing.txt instead
+    std::fs::remove_file(a.join("out/sweep.csv")).unwrap();
+    let collect = |dir: &Path| {
+        Command::new(bin())
+            .current_dir(root())
+            .args([
+                "sweep",
+                "scenes/tests/sweep_tiny.ron",
+                "--collect",
+                "--threads",
+                "1",
+            ])
+            .arg("--out")
+            .arg(dir.join("out"))
+            .arg("--cache")
+            .arg(dir.join("cache"))
+            .output()
+            .unwrap()
+    };
+    let o = collect(&a);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let data = |t: &str| -> Vec<String> {
+        t.lines()
+            .filter(|l| !l.starts_with('#'))
+            .map(String::from)
+            .collect()
+    };
+    let tc = std::fs::read_to_string(a.join("out/sweep.csv")).unwrap();
+    assert_eq!(data(&tc), data(&ta), "collected table");
+    let case = std::fs::read_dir(a.join("out"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .find(|p| {
+            p.file_name()
+                .unwrap()
+                .to_string_lossy()
+                .starts_with("case_")
+        })
+        .unwrap();
+    std::fs::rename(case.join("summary.json"), case.join("summary.json.away")).unwrap();
+    let o = collect(&a);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let missing = std::fs::read_to_string(a.join("out/missing.txt")).unwrap();
+    assert!(
+        missing.contains(&*case.file_name().unwrap().to_string_lossy())
+            && missing.contains("not finished"),
+        "{missing}"
+    );
+    assert_eq!(
+        data(&std::fs::read_to_string(a.join("out/sweep.csv")).unwrap()).len(),
+        2,
+        "header and the one finished case"
+    );
+    assert!(
+        !case.join("summary.json").exists(),
+        "nothing was run (a rerun would have written its summary)"
+    );
     for d in [a, b] {
         let _ = std::fs::remove_dir_all(d);
     }

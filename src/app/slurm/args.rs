@@ -57,8 +57,9 @@ pub struct SlurmArgs {
     /// Run one task of the sweep (KIND:INDEX[,INDEX...]); what each batch task calls.
     #[arg(long, hide = true)]
     pub run_task: Option<String>,
-    /// Write sweep.csv, the figures and missing.txt from what finished; the collect job.
-    #[arg(long, hide = true)]
+    /// Write sweep.csv, the figures and missing.txt from the cases that have finished, and
+    /// run nothing (a partial sweep, one still running elsewhere; SLURM's collect job).
+    #[arg(long)]
     pub collect: bool,
 }
 
