@@ -48,7 +48,7 @@ fn scene_with(dir: &Path, se: Option<(f64, f64)>) -> PathBuf {
     assert!(text.contains(old), "resume.ron's time line changed");
     let new = match se {
         Some((se, min)) => format!(
-            "time: Time(dt: 1e-5, duration: 0.25, settle: Settle(duration: 0.05), until_se: UntilSe(se: {se:e}, check_every: 2000, min_t_over_tau: {min:e})),"
+            "time: Time(dt: 1e-5, duration: 0.25, settle: Settle(duration: 0.05), until_se: UntilSe(se: {se:e}, check_every: 2000, min_t_over_tau: {min:e}, min_avg_s: 0.0)),"
         ),
         None => old.to_string(),
     };
@@ -84,15 +84,15 @@ fn a_run_stops_itself_and_a_resumed_one_at_the_same_step() {
         }
         out
     };
-    let se_at = |step: u64| -> Option<(f64, f64)> {
+    let se_at = |step: u64| -> Option<(f64, f64, f64)> {
         let p = d.join("prefix.csv");
         std::fs::write(&p, prefix(step)).unwrap();
         rule.lift_se(&p).unwrap()
     };
-    let checks: Vec<(u64, f64, f64)> = (1..)
+    let checks: Vec<(u64, f64, f64, f64)> = (1..)
         .map(|k| k * 2000)
         .take_while(|&c| c < total)
-        .filter_map(|c| se_at(c).map(|(se, n)| (c, se, n)))
+        .filter_map(|c| se_at(c).map(|(se, n, t)| (c, se, n, t)))
         .collect();
     assert!(checks.len() >= 4, "checks with an SE: {checks:?}");
     // the target: the SE at the third check, over at least the T/τ of the second; the
@@ -102,9 +102,14 @@ fn a_run_stops_itself_and_a_resumed_one_at_the_same_step() {
     let rule = StopRule {
         target_se: target,
         min_t_over_tau: min,
+        min_avg_s: 0.0,
         ..rule
     };
-    let stop = checks.iter().find(|c| rule.satisfied(c.1, c.2)).unwrap().0;
+    let stop = checks
+        .iter()
+        .find(|c| rule.satisfied(c.1, c.2, c.3))
+        .unwrap()
+        .0;
     assert!(stop < total);
     let scene = scene_with(&d, Some((target, min)));
     let a = d.join("a");

@@ -20,6 +20,8 @@ pub struct StopRule {
     pub target_se: f64,
     /// The least T/τ at which the run may stop.
     pub min_t_over_tau: f64,
+    /// The least averaging time T [s] at which the run may stop.
+    pub min_avg_s: f64,
     pub check_every: u64,
     /// The averaging start [s].
     pub start_s: f64,
@@ -38,6 +40,7 @@ impl StopRule {
         Some(StopRule {
             target_se: u.se,
             min_t_over_tau: u.min_t_over_tau,
+            min_avg_s: u.min_avg_s,
             check_every: u.check_every,
             start_s: scene
                 .output
@@ -54,10 +57,10 @@ impl StopRule {
         step > 0 && step.is_multiple_of(self.check_every)
     }
 
-    /// The lift SE over the tether series in `tether.csv` from the averaging start and the
-    /// number of correlation times T/τ it spans; `None` while there are too few samples
-    /// (under 32).
-    pub fn lift_se(&self, tether_csv: &Path) -> Result<Option<(f64, f64)>, String> {
+    /// The lift SE over the tether series in `tether.csv` from the averaging start, the
+    /// number of correlation times T/τ it spans and the averaging time T [s]; `None` while
+    /// there are too few samples (under 32).
+    pub fn lift_se(&self, tether_csv: &Path) -> Result<Option<(f64, f64, f64)>, String> {
         let (h, rows) = read_csv(tether_csv)?;
         let col = |n: &str| {
             h.iter()
@@ -71,19 +74,20 @@ impl StopRule {
             .filter_map(|r| r.get(kf).copied())
             .collect();
         Ok(crate::lift::stats::average(&f, self.dt_sample)
-            .map(|a| (a.se / self.weight, a.t_over_tau)))
+            .map(|a| (a.se / self.weight, a.t_over_tau, a.avg_s)))
     }
 
-    /// May the run stop at an SE `se` over `t_over_tau` correlation times?
-    pub fn satisfied(&self, se: f64, t_over_tau: f64) -> bool {
-        se <= self.target_se && t_over_tau >= self.min_t_over_tau
+    /// May the run stop at an SE `se` over `t_over_tau` correlation times and `avg_s`
+    /// seconds?
+    pub fn satisfied(&self, se: f64, t_over_tau: f64, avg_s: f64) -> bool {
+        se <= self.target_se && t_over_tau >= self.min_t_over_tau && avg_s >= self.min_avg_s
     }
 
     /// Has the target been reached?
     pub fn reached(&self, tether_csv: &Path) -> Result<bool, String> {
         Ok(self
             .lift_se(tether_csv)?
-            .is_some_and(|(se, n)| self.satisfied(se, n)))
+            .is_some_and(|(se, n, t)| self.satisfied(se, n, t)))
     }
 }
 
@@ -96,6 +100,7 @@ mod tests {
         let r = StopRule {
             target_se: 0.05,
             min_t_over_tau: 50.0,
+            min_avg_s: 10.0,
             check_every: 1000,
             start_s: 0.0,
             weight: 1.0,
@@ -109,13 +114,15 @@ mod tests {
         let r = StopRule {
             target_se: 0.05,
             min_t_over_tau: 50.0,
+            min_avg_s: 10.0,
             check_every: 1000,
             start_s: 0.0,
             weight: 1.0,
             dt_sample: 1e-4,
         };
-        assert!(r.satisfied(0.05, 50.0) && r.satisfied(0.01, 400.0));
-        assert!(!r.satisfied(0.01, 49.9), "too few correlation times");
-        assert!(!r.satisfied(0.051, 400.0), "SE above the target");
+        assert!(r.satisfied(0.05, 50.0, 10.0) && r.satisfied(0.01, 400.0, 20.0));
+        assert!(!r.satisfied(0.01, 49.9, 20.0), "too few correlation times");
+        assert!(!r.satisfied(0.01, 400.0, 9.9), "too short an average");
+        assert!(!r.satisfied(0.051, 400.0, 20.0), "SE above the target");
     }
 }

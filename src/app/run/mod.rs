@@ -181,5 +181,5 @@ pub fn run(mut scene: Scene, scene_path: &Path, opts: &RunOptions) -> Result<Sum
 }
 
 /// The `summary.json` field of a run that its adaptive stop ended: `{step, target_se,
-/// min_t_over_tau}`.
+/// min_t_over_tau, min_avg_s}`.
 pub const UNTIL_SE_STOP: &str = "until_se_stop";

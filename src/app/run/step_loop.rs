@@ -166,6 +166,7 @@ impl Runner<'_> {
                     "step": step,
                     "target_se": rule.target_se,
                     "min_t_over_tau": rule.min_t_over_tau,
+                    "min_avg_s": rule.min_avg_s,
                 }),
             );
         }

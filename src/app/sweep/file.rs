@@ -95,15 +95,18 @@ pub(super) fn check_until_se(path: &Path, sw: &Sweep) -> Result<(), String> {
         && (!(u.se.is_finite()
             && u.se > 0.0
             && u.min_t_over_tau.is_finite()
-            && u.min_t_over_tau >= 0.0)
+            && u.min_t_over_tau >= 0.0
+            && u.min_avg_s.is_finite()
+            && u.min_avg_s >= 0.0)
             || u.check_every == 0
             || !u.check_every.is_multiple_of(CASE_TETHER_EVERY))
     {
         return Err(format!(
-            "{}: until_se: se must be a positive number (got {}), min_t_over_tau zero or positive (got {}) and check_every a positive multiple of {CASE_TETHER_EVERY} steps (got {})",
+            "{}: until_se: se must be a positive number (got {}), min_t_over_tau and min_avg_s zero or positive (got {} and {}) and check_every a positive multiple of {CASE_TETHER_EVERY} steps (got {})",
             path.display(),
             u.se,
             u.min_t_over_tau,
+            u.min_avg_s,
             u.check_every
         ));
     }

@@ -323,7 +323,10 @@ mod stats_columns {
             ", until_se: UntilSe(se: 0.05, min_t_over_tau: -3.0)",
         ))
         .unwrap_err();
-        assert!(e.contains("min_t_over_tau zero or positive"), "{e}");
+        assert!(
+            e.contains("min_t_over_tau and min_avg_s zero or positive"),
+            "{e}"
+        );
         let _ = std::fs::remove_dir_all(dir);
     }
 

@@ -43,10 +43,20 @@ pub struct UntilSe {
     /// The least T/τ (averaging time over correlation time) at which the run may stop.
     #[serde(default = "default_min_t_over_tau")]
     pub min_t_over_tau: f64,
+    /// The least averaging time T [s] at which the run may stop. The correlation time is
+    /// estimated from the series itself, which cannot show fluctuations slower than a fraction
+    /// of its length: two 2 s averages of the same d_I/d_p = 8 case (summation order only)
+    /// differed by 7 of their SEs. A floor on T lets the estimator see slow modes.
+    #[serde(default = "default_min_avg_s")]
+    pub min_avg_s: f64,
 }
 
 fn default_check_every() -> u64 {
     10_000
+}
+
+fn default_min_avg_s() -> f64 {
+    10.0
 }
 
 fn default_min_t_over_tau() -> f64 {

@@ -320,6 +320,13 @@ pub(super) fn check_basic(scene: &Scene, c: &mut Checker) {
             "the target SE of the lift",
         );
         c.non_negative_max(
+            &["time", "until_se", "min_avg_s"],
+            u.min_avg_s,
+            "the least averaging time [s]",
+            1e9,
+            "s",
+        );
+        c.non_negative_max(
             &["time", "until_se", "min_t_over_tau"],
             u.min_t_over_tau,
             "the least number of correlation times averaged over",
