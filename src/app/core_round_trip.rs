@@ -3,13 +3,11 @@
 //!
 //! Two threads take turns writing a counter the other spins on (each on its own 64-byte
 //! line), so one round is two line transfers between the cores that run them. On a machine
-//! of its own the figure is fixed by the chip (cores of one Zen 3 CCX ~50–140 ns, across
-//! CCDs or sockets several times that). On a VM it says where the host has placed the
-//! vCPUs at that moment: on the project's 2-core AMD VM it switches within minutes between
-//! ~137 ns and ~500–560 ns, and two-thread runs of chute25 are 10–18 % slower in the far
-//! state, while two independent one-thread runs are not (README, *Performance*; log,
-//! 2026-12-22, stop 24). Measured before and after the timed steps, it tells a two-thread
-//! figure taken with near cores from one taken with far ones.
+//! of its own the figure is fixed by the chip (cores of one CCX or die share a cache, across
+//! dies or sockets it is several times longer). On a VM it says where the host has placed
+//! the vCPUs at that moment, which can change within minutes and changes two-thread speed
+//! (the measurements: docs/performance.md). Measured before and after the timed steps, it
+//! tells a two-thread figure taken with near cores from one taken with far ones.
 
 use crate::app::median::median;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};

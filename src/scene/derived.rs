@@ -272,8 +272,8 @@ pub struct Derived {
 }
 
 /// Particle-steps per second assumed by the wall-time estimate on 1 and 2 threads: the
-/// developed chute25 flow on this project's 2-core Xeon VM at the 1 mm skin, 2026-12-14
-/// (`granlift bench scenes/chute25.ron --from RUN`; README, Performance).
+/// developed chute25 flow at the 1 mm skin, as `granlift bench scenes/chute25.ron --from RUN`
+/// measures it (the machine and date: docs/performance.md).
 pub const ASSUMED_THROUGHPUT: [f64; 2] = [1.6e7, 2.7e7];
 
 /// Peak resident memory = `MEMORY_FIXED` + `MEMORY_PER_PARTICLE` × mobile particles [B]:

@@ -12,7 +12,7 @@
 //! all blocks, then does its *near* particles (their shares added first). The step then
 //! costs about the larger of the threads' sums of contacts and end of step. (A weight for
 //! the end-of-step work in the block balance was measured and tilted the sums the other
-//! way: docs/performance-log.md, *2026-12-22, later*.)
+//! way: docs/performance-log.md.)
 //!
 //! The far particles are updated in place while other blocks' contact scans run: those
 //! scans read the records through a raw view ([`crate::state::KinView`]) and never a far
