@@ -34,12 +34,8 @@ pub struct Sim {
     pub tether_each: Vec<(f64, f64)>,
     /// What a warm start with insertion did.
     pub inserted: Option<crate::world::insert::Insertion>,
-    /// The next step's opening kick, drift and gravity are done (a fused step ended); the
-    /// state is not synchronous and must not be observed.
-    pub started: bool,
-    /// This step's end (kick, and the next step's start) was done by the contact pass
-    /// ([`crate::systems::fused_end`]); the schedule's kick is skipped once.
-    pub ended: bool,
+    /// Where the step stands between fused passes (read-only outside the schedule).
+    pub phase: schedule::Phase,
     /// The intruder's height at the last force evaluation [m].
     pub tether_y: f64,
 }
@@ -86,8 +82,7 @@ impl Sim {
             spring_force: 0.0,
             tether_each: Vec::new(),
             inserted: None,
-            started: false,
-            ended: false,
+            phase: schedule::Phase::default(),
             tether_y: 0.0,
         }
     }

@@ -46,13 +46,3 @@ pub(super) fn reopen(
     };
     Ok(s)
 }
-
-/// Whether a contact frame is written at the end of `step` (its force evaluation must then
-/// be diagnostic: the frame is the evaluation's contact records).
-pub(super) fn contacts_due(scene: &Scene, step: u64) -> bool {
-    scene
-        .output
-        .contacts
-        .as_ref()
-        .is_some_and(|c| step.is_multiple_of(c.every))
-}

@@ -1,19 +1,20 @@
 //! What the end of a step observes: thermo and tether rows, the slab profile and the mean
 //! spring force over the averaging window, VTK frames and dump, contact frames, the CG
-//! probes, the settled height. [`Runner::observes`] is the fusion logic's view of the same
-//! cadences: every branch of [`Runner::observe`] that reads the state must be listed there,
-//! or a fused step would hand it a state whose kick is not yet done.
+//! probes, the settled height. [`Runner::declare`] states each observer's cadence and what
+//! it reads, once; [`crate::schedule::ObserverSchedule::plan`] derives from it both which
+//! observers run at a step's end and whether the step may be fused.
 //!
 //! [`Observers`] are the accumulators that a checkpoint carries, so that a resumed run
 //! reports the same figures as an uninterrupted one.
 
-use super::contacts::contacts_due;
 use super::profiles::instant_profile;
 use super::tether::lattice_tether_row;
 use super::thermo::thermo_row;
 use super::{RunError, Runner, io};
+use crate::app::adaptive_stop::StopRule;
 use crate::probe::slab::{SlabAccumulator, surface_and_bulk};
 use crate::scene::schema::Scene;
+use crate::schedule::{Cadence, Declared, Needs, Observer, ObserverSchedule, StepPlan};
 use crate::sim::Sim;
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
@@ -48,123 +49,232 @@ impl Runner<'_> {
         }
     }
 
-    /// Whether anything reads the state at the end of step `step` (then that step must
-    /// leave a synchronous state, see [`crate::schedule`]). Must cover every branch of
-    /// [`Runner::observe`] that reads positions, velocities or forces.
-    pub(super) fn observes(&self, step: u64, total: u64) -> bool {
+    /// Every observer of this run with its cadence and what it reads: the one declaration
+    /// from which [`crate::schedule::ObserverSchedule::plan`] derives both which observers run
+    /// at the end of a step and whether that step may be fused. An observer the scene does
+    /// not configure is not declared (and so never runs).
+    pub(super) fn declare(&self, stop: Option<&StopRule>) -> ObserverSchedule {
         let sc = &self.scene.output;
-        let settle = self.sim.model.settle_steps;
-        step == total
-            || step.is_multiple_of(sc.thermo_every)
-            || (step >= self.profile_start && step.is_multiple_of(sc.profiles.every))
-            || sc
-                .frames
-                .as_ref()
-                .is_some_and(|f| step.is_multiple_of(f.every))
-            || self.pcfg.due(step)
-            || contacts_due(&self.scene, step)
-            || (settle > 0 && step == settle)
+        let model = &self.sim.model;
+        let from = self.profile_start;
+        let mut v = vec![
+            Declared::new(
+                Observer::Watchdog,
+                Cadence::every(self.scene.watchdog.every),
+                Needs::STATE_AND_CONTACTS,
+            ),
+            Declared::new(
+                Observer::Thermo,
+                Cadence::every(sc.thermo_every),
+                Needs::STATE_AND_CONTACTS,
+            ),
+        ];
+        if self.streams.tether.is_some() && self.sim.intruder_slot().is_some() {
+            v.push(Declared::new(
+                Observer::TetherRow,
+                Cadence::every(sc.tether_every),
+                Needs::STEP_RESULTS,
+            ));
+        }
+        if !self.sim.tethers.is_empty() {
+            v.push(Declared::new(
+                Observer::SpringMean,
+                Cadence::Every { every: 1, from },
+                Needs::STEP_RESULTS,
+            ));
+        }
+        v.push(Declared::new(
+            Observer::SlabProfile,
+            Cadence::Every {
+                every: sc.profiles.every,
+                from,
+            },
+            Needs::STATE,
+        ));
+        if let Some(f) = &sc.frames {
+            v.push(Declared::new(
+                Observer::Frames,
+                Cadence::every(f.every),
+                Needs::STATE,
+            ));
+        }
+        if let Some(c) = &sc.contacts {
+            v.push(Declared::new(
+                Observer::ContactFrames,
+                Cadence::every(c.every),
+                Needs::STATE_AND_CONTACTS,
+            ));
+        }
+        let probes: Vec<Cadence> = [
+            self.pcfg.cg.map(|c| (c.0, c.1)),
+            self.pcfg.point,
+            self.pcfg.wstudy,
+        ]
+        .into_iter()
+        .flatten()
+        .map(|(every, from)| Cadence::Every { every, from })
+        .collect();
+        if !probes.is_empty() {
+            v.push(Declared::new(
+                Observer::Probes,
+                Cadence::Any(probes),
+                Needs::STATE_AND_CONTACTS,
+            ));
+        }
+        if model.settle_steps > 0 {
+            v.push(Declared::new(
+                Observer::Settled,
+                Cadence::At(model.settle_steps),
+                Needs::STATE,
+            ));
+        }
+        if let Some(r) = stop {
+            v.push(Declared::new(
+                Observer::AdaptiveStop,
+                Cadence::Every {
+                    every: r.check_every,
+                    from: 1,
+                },
+                Needs::STATE,
+            ));
+        }
+        v.push(Declared::new(
+            Observer::Checkpoint,
+            Cadence::OnRequest,
+            Needs::STATE,
+        ));
+        v.push(Declared::new(
+            Observer::End,
+            Cadence::At(model.total_steps),
+            Needs::STATE,
+        ));
+        ObserverSchedule::new(v)
     }
 
-    pub(super) fn observe(&mut self, diag: bool) -> Result<(), RunError> {
-        let step = self.sim.state.step;
-        let out = self.scene.output.clone();
-        let sc = &out;
-        if diag {
+    /// Run the observers of `plan` that record (the step loop runs the watchdog, the
+    /// adaptive stop, the checkpoint and the end itself, since they may end the run).
+    pub(super) fn observe(&mut self, plan: &StepPlan) -> Result<(), RunError> {
+        if plan.diagnostics {
             let (ov, _) = self.sim.forces.max_overlap();
             self.obs.max_overlap = self.obs.max_overlap.max(ov);
         }
-        if step.is_multiple_of(sc.thermo_every) {
-            let row = thermo_row(&self.sim);
-            self.streams
-                .thermo
-                .row(&row)
-                .map_err(io("writing thermo.csv"))?;
-        }
-        if let Some(t) = self.streams.tether.as_mut()
-            && step.is_multiple_of(sc.tether_every)
-            && self.sim.intruder_slot().is_some()
-        {
-            // the height the spring force was computed at (x may already be drifted)
-            if self.sim.tethers.len() == 1 {
-                let y = self.sim.tether_y;
-                t.row(&[
-                    format!("{:.10e}", self.sim.time()),
-                    format!("{y:e}"),
-                    format!("{:e}", self.sim.spring_force),
-                ])
-                .map_err(io("writing tether.csv"))?;
-            } else {
-                t.row(&lattice_tether_row(&self.sim))
-                    .map_err(io("writing tether.csv"))?;
+        for o in plan.due() {
+            match o {
+                Observer::Thermo => self.thermo()?,
+                Observer::TetherRow => self.tether_row()?,
+                Observer::SpringMean => self.spring_mean(),
+                Observer::SlabProfile => self.slab_profile(),
+                Observer::Frames => self.frames()?,
+                Observer::ContactFrames => self.contact_frame()?,
+                Observer::Probes => self.probes(),
+                Observer::Settled => self.settled(),
+                Observer::Watchdog
+                | Observer::AdaptiveStop
+                | Observer::Checkpoint
+                | Observer::End => {}
             }
-        }
-        if step >= self.profile_start {
-            if !self.sim.tethers.is_empty() {
-                if self.obs.spring_n == 0 {
-                    self.obs.spring_t[0] = self.sim.time();
-                }
-                self.obs.spring_sum += if self.sim.tethers.len() == 1 {
-                    self.sim.spring_force
-                } else {
-                    // a lattice: the mean over its intruders
-                    let e = &self.sim.tether_each;
-                    e.iter().map(|p| p.0).sum::<f64>() / e.len().max(1) as f64
-                };
-                self.obs.spring_n += 1;
-                self.obs.spring_t[1] = self.sim.time();
-            }
-            if step.is_multiple_of(sc.profiles.every) {
-                let gy = self.sim.model.gravity_at(step).y;
-                self.ensure_slab();
-                let t = self.sim.time();
-                if let Some(s) = self.obs.slab.as_mut() {
-                    s.sample(&self.sim.state, &self.sim.model, t, gy);
-                }
-            }
-        }
-        if let Some(fr) = sc.frames.clone()
-            && step.is_multiple_of(fr.every)
-        {
-            self.sim.sync_world();
-            if fr.vtk {
-                self.obs.frame_steps.retain(|&k| k < step);
-                self.obs.frame_steps.push(step);
-                crate::output::frames::write_vtu(&self.opts.out, &self.sim, &self.obs.frame_steps)
-                    .map_err(io("writing a VTK frame"))?;
-            }
-            if let Some(d) = self.streams.dump.as_mut() {
-                let mut buf = Vec::new();
-                crate::output::frames::append_dump(&mut buf, &self.sim)
-                    .map_err(io("writing the dump"))?;
-                d.text(&String::from_utf8_lossy(&buf))
-                    .map_err(io("writing the dump"))?;
-            }
-        }
-        if let Some(c) = self.streams.contacts.as_mut()
-            && contacts_due(&self.scene, step)
-        {
-            c.text(&crate::output::contacts::frame(&self.sim))
-                .map_err(io("writing contacts.dump"))?;
-        }
-        if self.pcfg.due(step) {
-            let t0 = Instant::now();
-            self.ensure_slab();
-            self.obs
-                .probes
-                .observe(&self.pcfg, &self.scene, &self.sim, self.obs.slab.as_ref());
-            self.sim.timers.add("probes", t0.elapsed());
-        }
-        let settle = self.sim.model.settle_steps;
-        if settle > 0 && step == settle {
-            let rows = instant_profile(&self.sim, self.floor, self.bin);
-            self.obs.settled = surface_and_bulk(
-                &rows,
-                base_floor(&self.scene, &self.sim),
-                self.sim.model.d_ref,
-            );
         }
         Ok(())
+    }
+
+    fn thermo(&mut self) -> Result<(), RunError> {
+        let row = thermo_row(&self.sim);
+        self.streams
+            .thermo
+            .row(&row)
+            .map_err(io("writing thermo.csv"))
+    }
+
+    fn tether_row(&mut self) -> Result<(), RunError> {
+        let Some(t) = self.streams.tether.as_mut() else {
+            return Ok(());
+        };
+        // the height the spring force was computed at (x may already be drifted)
+        if self.sim.tethers.len() == 1 {
+            let y = self.sim.tether_y;
+            t.row(&[
+                format!("{:.10e}", self.sim.time()),
+                format!("{y:e}"),
+                format!("{:e}", self.sim.spring_force),
+            ])
+            .map_err(io("writing tether.csv"))
+        } else {
+            t.row(&lattice_tether_row(&self.sim))
+                .map_err(io("writing tether.csv"))
+        }
+    }
+
+    fn spring_mean(&mut self) {
+        if self.obs.spring_n == 0 {
+            self.obs.spring_t[0] = self.sim.time();
+        }
+        self.obs.spring_sum += if self.sim.tethers.len() == 1 {
+            self.sim.spring_force
+        } else {
+            // a lattice: the mean over its intruders
+            let e = &self.sim.tether_each;
+            e.iter().map(|p| p.0).sum::<f64>() / e.len().max(1) as f64
+        };
+        self.obs.spring_n += 1;
+        self.obs.spring_t[1] = self.sim.time();
+    }
+
+    fn slab_profile(&mut self) {
+        let gy = self.sim.model.gravity_at(self.sim.state.step).y;
+        self.ensure_slab();
+        let t = self.sim.time();
+        if let Some(s) = self.obs.slab.as_mut() {
+            s.sample(&self.sim.state, &self.sim.model, t, gy);
+        }
+    }
+
+    fn frames(&mut self) -> Result<(), RunError> {
+        let Some(fr) = self.scene.output.frames.clone() else {
+            return Ok(());
+        };
+        let step = self.sim.state.step;
+        self.sim.sync_world();
+        if fr.vtk {
+            self.obs.frame_steps.retain(|&k| k < step);
+            self.obs.frame_steps.push(step);
+            crate::output::frames::write_vtu(&self.opts.out, &self.sim, &self.obs.frame_steps)
+                .map_err(io("writing a VTK frame"))?;
+        }
+        if let Some(d) = self.streams.dump.as_mut() {
+            let mut buf = Vec::new();
+            crate::output::frames::append_dump(&mut buf, &self.sim)
+                .map_err(io("writing the dump"))?;
+            d.text(&String::from_utf8_lossy(&buf))
+                .map_err(io("writing the dump"))?;
+        }
+        Ok(())
+    }
+
+    fn contact_frame(&mut self) -> Result<(), RunError> {
+        match self.streams.contacts.as_mut() {
+            Some(c) => c
+                .text(&crate::output::contacts::frame(&self.sim))
+                .map_err(io("writing contacts.dump")),
+            None => Ok(()),
+        }
+    }
+
+    fn probes(&mut self) {
+        let t0 = Instant::now();
+        self.ensure_slab();
+        self.obs
+            .probes
+            .observe(&self.pcfg, &self.scene, &self.sim, self.obs.slab.as_ref());
+        self.sim.timers.add("probes", t0.elapsed());
+    }
+
+    fn settled(&mut self) {
+        let rows = instant_profile(&self.sim, self.floor, self.bin);
+        self.obs.settled = surface_and_bulk(
+            &rows,
+            base_floor(&self.scene, &self.sim),
+            self.sim.model.d_ref,
+        );
     }
 }
 

@@ -1,15 +1,16 @@
-//! The step loop: "the runner only runs". One step at a time to the end of the run: the
-//! choice of a fused or synchronous step (a step whose end is observed, checkpointed or
-//! checked by the adaptive stop must leave a synchronous state), the watchdog, the signals
+//! The step loop: "the runner only runs". One step at a time to the end of the run, each as
+//! its plan says ([`crate::schedule::ObserverSchedule::plan`], from the observers'
+//! declarations in [`super::observe`]: fused or synchronous, which observers run); the
+//! watchdog, the signals
 //! (a checkpoint, then [`RunError::Interrupted`]), the adaptive stop (`time.until_se`), the
 //! wall-clock checkpoints and the progress bar. What a step's end observes is in
 //! [`super::observe`].
 
-use super::contacts::contacts_due;
 use super::{RunError, Runner, UNTIL_SE_STOP, io};
 use crate::output::atomic::write_atomic;
 use crate::output::progress::Progress;
 use crate::output::summary::Summary;
+use crate::schedule::Observer;
 use crate::systems::watchdog;
 use std::time::Instant;
 
@@ -39,9 +40,10 @@ impl Runner<'_> {
         let mut last_ck = Instant::now();
         let mut session_steps = 0u64;
         let session_rebuilds_from = self.sim.lists.rebuilds;
-        let watch_every = sc.watchdog.every;
         // the adaptive stop (`time.until_se`), checked at fixed step multiples only
         let stop = crate::app::adaptive_stop::StopRule::of(&sc);
+        // every observer's cadence, declared once: the plan of each step derives from it
+        let observers = self.declare(stop.as_ref());
         let mut stopped_at: Option<u64> = None;
         if !self.opts.resume {
             // a last good state exists from the start
@@ -49,10 +51,6 @@ impl Runner<'_> {
         }
         while self.sim.state.step < total {
             let next = self.sim.state.step + 1;
-            let diag = next.is_multiple_of(sc.output.thermo_every)
-                || next.is_multiple_of(watch_every)
-                || self.pcfg.due(next)
-                || contacts_due(&sc, next);
             // decided before the step, so that a step whose end is observed is not fused
             let interrupted = self.interrupt.received().is_some()
                 || self
@@ -61,16 +59,15 @@ impl Runner<'_> {
                     .is_some_and(|n| session_steps + 1 >= n);
             let ck_due =
                 interrupted || last_ck.elapsed().as_secs_f64() >= sc.output.checkpoint_wall_s;
-            // a run may end at a check step: its state must be synchronous (not fused)
-            let stop_due = stop.as_ref().is_some_and(|r| r.due(next));
-            if diag || ck_due || stop_due || self.observes(next, total) {
-                self.sim.step(diag);
+            let plan = observers.plan(next, ck_due);
+            if plan.fused {
+                self.sim.step_fused(plan.diagnostics);
             } else {
-                self.sim.step_fused(diag);
+                self.sim.step(plan.diagnostics);
             }
             session_steps += 1;
             let t_obs = Instant::now();
-            if next.is_multiple_of(watch_every)
+            if plan.runs(Observer::Watchdog)
                 && let Err(d) =
                     watchdog::check(&sc, &self.sim.model, &self.sim.state, &self.sim.forces)
             {
@@ -83,7 +80,7 @@ impl Runner<'_> {
                     self.opts.out.join("checkpoint.bin").display().to_string(),
                 ));
             }
-            self.observe(diag)?;
+            self.observe(&plan)?;
             self.sim.timers.add("output", t_obs.elapsed());
             if next.is_multiple_of(200) {
                 progress.update(next, self.sim.time(), t_end, "");
@@ -91,7 +88,7 @@ impl Runner<'_> {
             // before the checkpoint of an interruption, so that a run interrupted at a check
             // step that reaches the target stops there on resume as well
             if let Some(rule) = &stop
-                && stop_due
+                && plan.runs(Observer::AdaptiveStop)
                 && next < total
             {
                 self.streams.lengths().map_err(io("flushing the outputs"))?;
@@ -110,7 +107,7 @@ impl Runner<'_> {
                     break;
                 }
             }
-            if ck_due {
+            if plan.runs(Observer::Checkpoint) {
                 // checkpoints only from a watchdog-clean state
                 if let Err(d) =
                     watchdog::check(&sc, &self.sim.model, &self.sim.state, &self.sim.forces)

@@ -1,28 +1,27 @@
-//! The step, in order. This is the one place to read what a step does.
-//!
-//! ```text
-//!   integrate.kick_drift   v += F/m dt/2, ω += τ/I dt/2, x += v dt
-//!   gravity                F = m g, τ = 0
-//!   periodic.wrap          ┐ only when the rebuild test fires: wrap x, z into the box,
-//!   broadphase.rebuild     ┘ reorder along the cell curve, rebuild the lists
-//!   contact                pair forces and torques (sphere–sphere, glued, walls)
-//!   tether                 F_y += −k_s (y − y0)             (only with an intruder)
-//!   integrate.kick         cross-block force shares, then v += F/m dt/2, ω += τ/I dt/2
-//!                          (inside the contact pass where each thread has one block:
-//!                          `systems::fused_end`)
-//! then, at their cadences (driven by the runner): probes → output → checkpoint.
-//! ```
-//!
-//! When nothing observes the state between two steps, `integrate.kick` of one step and
-//! `integrate.kick_drift`, `gravity` and the rebuild test of the next run as one pass over
-//! the particles ([`Sim::step_fused`]): the same operations in the same order, so the
-//! results are bit-identical to the unfused sequence.
-//!
-//! The scene decides which systems exist: no intruder → no tether system; the contact law
-//! is chosen once and monomorphised; probes exist only if configured.
+//! The physics systems of a step and their order (the module doc of [`crate::schedule`]
+//! shows the whole step); [`Phase`] is the only record of a fused step's state.
 
 use crate::sim::Sim;
 use crate::systems::{contact, fused_end, gravity, integrate, tether};
+
+/// Where a step stands between fused passes; private to the schedule, so nothing outside it
+/// can read or set a half-done step.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Phase {
+    /// The next step's opening kick, drift and gravity are done (a fused step ended); the
+    /// state is not synchronous and must not be observed.
+    started: bool,
+    /// This step's end (kick, and the next step's start) was done by the contact pass
+    /// ([`crate::systems::fused_end`]); the schedule's kick is skipped once.
+    ended: bool,
+}
+
+impl Phase {
+    /// Whether the state is synchronous: positions, velocities and forces of one instant.
+    pub fn synchronous(&self) -> bool {
+        !self.started && !self.ended
+    }
+}
 
 /// One system of the physics step.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -84,7 +83,7 @@ pub fn run_system(sim: &mut Sim, s: System, diag: bool, fuse: bool) {
     let t0 = std::time::Instant::now();
     match s {
         // already done by the previous step's fused kick
-        System::KickDrift | System::Gravity if sim.started => {}
+        System::KickDrift | System::Gravity if sim.phase.started => {}
         System::KickDrift => integrate::kick_drift(&mut sim.state, &sim.model),
         System::Broadphase => {
             if sim.lists.needs_rebuild(&sim.state, sim.model.rebuild) {
@@ -104,7 +103,7 @@ pub fn run_system(sim: &mut Sim, s: System, diag: bool, fuse: bool) {
                 &mut sim.forces,
                 g_next,
             );
-            sim.ended = true;
+            sim.phase.ended = true;
             let split = sim.forces.fused_split.iter().map(|s| s.0);
             sim.timers.add_fused(t0.elapsed(), split);
             return;
@@ -123,8 +122,8 @@ pub fn run_system(sim: &mut Sim, s: System, diag: bool, fuse: bool) {
                 tether::apply(&mut sim.state, &sim.tethers, &mut sim.tether_each)
         }
         // done by the contact pass
-        System::Kick if sim.ended => {
-            sim.ended = false;
+        System::Kick if sim.phase.ended => {
+            sim.phase.ended = false;
             return;
         }
         System::Kick => {
@@ -149,7 +148,7 @@ pub fn step(sim: &mut Sim, diag: bool, fuse: bool) {
         let s = sim.schedule.systems[k];
         run_system(sim, s, diag, fuse);
     }
-    sim.started = fuse;
+    sim.phase.started = fuse;
     sim.state.step += 1;
 }
 

@@ -1,0 +1,290 @@
+//! The observers of a run, each declared once with its cadence and what it reads, and the plan
+//! of every step derived from those declarations alone.
+//!
+//! An observer runs at the end of step k exactly when its [`Cadence`] is due at k, and the
+//! same declaration decides whether step k may be fused: a step is fused only when no
+//! observer due at its end reads the state or needs the contact pass's diagnostics. There is
+//! no second list to keep in step, so adding an observer cannot break the fusion.
+//!
+//! Invariant (tested below and by `tests/fused_step.rs`, `tests/bit_identity.rs`): an
+//! observer that reads positions, velocities or forces ([`Needs::STATE`] or stronger) never
+//! sees a fused step's half-done state.
+
+/// The observers, in the order they run at the end of a step (the declaration order of this
+/// enum is the run order).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Observer {
+    /// Overlap and finiteness checks (`watchdog`); a failure ends the run.
+    Watchdog,
+    /// A `thermo.csv` row.
+    Thermo,
+    /// A `tether.csv` row (the spring force and height of the last evaluation).
+    TetherRow,
+    /// The mean spring force over the averaging window (every step from its start).
+    SpringMean,
+    /// A sample of the slab profiles (`profiles.csv`).
+    SlabProfile,
+    /// A VTK frame and/or a dump frame.
+    Frames,
+    /// A contact frame (`contacts.dump`).
+    ContactFrames,
+    /// The coarse-graining probes (CG profiles, point probe, w study).
+    Probes,
+    /// The settled height and bulk fraction, once, at the end of settling.
+    Settled,
+    /// The adaptive stop (`time.until_se`): checked at fixed step multiples only.
+    AdaptiveStop,
+    /// A checkpoint requested at run time (the wall clock, a signal).
+    Checkpoint,
+    /// The last step of the run (final checkpoint and summary).
+    End,
+}
+
+const COUNT: usize = Observer::End as usize + 1;
+
+/// When an observer runs: at the end of the steps its cadence selects (step numbers count
+/// from t = 0, so a resumed run observes the same steps as an uninterrupted one).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Cadence {
+    /// The end of every step k ≥ `from` with k a multiple of `every`.
+    Every { every: u64, from: u64 },
+    /// The end of step k only.
+    At(u64),
+    /// The end of a step the runner requests before it starts (wall clock, a signal).
+    OnRequest,
+    /// Any of these.
+    Any(Vec<Cadence>),
+}
+
+impl Cadence {
+    /// Every `every` steps from t = 0.
+    pub fn every(every: u64) -> Cadence {
+        Cadence::Every { every, from: 0 }
+    }
+
+    /// Whether the cadence selects the end of step `step`; `requested`: the runner asked for
+    /// an on-request observer at this step.
+    pub fn due(&self, step: u64, requested: bool) -> bool {
+        match self {
+            Cadence::Every { every, from } => step >= *from && step.is_multiple_of(*every),
+            Cadence::At(k) => step == *k,
+            Cadence::OnRequest => requested,
+            Cadence::Any(v) => v.iter().any(|c| c.due(step, requested)),
+        }
+    }
+}
+
+/// What an observer reads at the end of a step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Needs {
+    /// Positions, velocities or forces of one instant: the step must not be fused.
+    pub state: bool,
+    /// The contact pass's diagnostics (overlaps, contact counts and recorded contacts); they
+    /// are computed only on unfused steps.
+    pub diagnostics: bool,
+}
+
+impl Needs {
+    /// Only what the step computed on the side (the tether's force and height).
+    pub const STEP_RESULTS: Needs = Needs {
+        state: false,
+        diagnostics: false,
+    };
+    /// A synchronous state.
+    pub const STATE: Needs = Needs {
+        state: true,
+        diagnostics: false,
+    };
+    /// A synchronous state and the contact diagnostics of its force evaluation.
+    pub const STATE_AND_CONTACTS: Needs = Needs {
+        state: true,
+        diagnostics: true,
+    };
+}
+
+/// One observer's declaration.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Declared {
+    pub observer: Observer,
+    pub cadence: Cadence,
+    pub needs: Needs,
+}
+
+impl Declared {
+    pub fn new(observer: Observer, cadence: Cadence, needs: Needs) -> Declared {
+        Declared {
+            observer,
+            cadence,
+            needs,
+        }
+    }
+}
+
+/// What one step does at its end, derived from the declarations.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct StepPlan {
+    /// The step's end may be fused with the next step's start.
+    pub fused: bool,
+    /// The contact pass records its diagnostics.
+    pub diagnostics: bool,
+    due: [bool; COUNT],
+}
+
+impl StepPlan {
+    /// Whether `o` runs at the end of this step.
+    pub fn runs(&self, o: Observer) -> bool {
+        self.due[o as usize]
+    }
+
+    /// The observers that run, in their order.
+    pub fn due(&self) -> impl Iterator<Item = Observer> + '_ {
+        ALL.iter().copied().filter(|&o| self.runs(o))
+    }
+}
+
+const ALL: [Observer; COUNT] = [
+    Observer::Watchdog,
+    Observer::Thermo,
+    Observer::TetherRow,
+    Observer::SpringMean,
+    Observer::SlabProfile,
+    Observer::Frames,
+    Observer::ContactFrames,
+    Observer::Probes,
+    Observer::Settled,
+    Observer::AdaptiveStop,
+    Observer::Checkpoint,
+    Observer::End,
+];
+
+/// The declared observers of a run.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct ObserverSchedule {
+    list: Vec<Declared>,
+}
+
+impl ObserverSchedule {
+    /// The observers a run declares (at most one declaration each; an observer the scene
+    /// does not configure is left out).
+    pub fn new(list: Vec<Declared>) -> ObserverSchedule {
+        let mut seen = [false; COUNT];
+        for d in &list {
+            assert!(
+                !std::mem::replace(&mut seen[d.observer as usize], true),
+                "{:?} declared twice",
+                d.observer
+            );
+        }
+        ObserverSchedule { list }
+    }
+
+    /// The declarations.
+    pub fn declared(&self) -> &[Declared] {
+        &self.list
+    }
+
+    /// The plan of the end of step `step`; `requested`: an on-request observer (the
+    /// checkpoint) is wanted there.
+    pub fn plan(&self, step: u64, requested: bool) -> StepPlan {
+        let mut due = [false; COUNT];
+        let (mut state, mut diagnostics) = (false, false);
+        for d in &self.list {
+            if d.cadence.due(step, requested) {
+                due[d.observer as usize] = true;
+                state |= d.needs.state;
+                diagnostics |= d.needs.diagnostics;
+            }
+        }
+        StepPlan {
+            fused: !(state || diagnostics),
+            diagnostics,
+            due,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    #[test]
+    fn all_lists_every_observer_in_enum_order() {
+        for (k, o) in ALL.iter().enumerate() {
+            assert_eq!(*o as usize, k);
+        }
+    }
+
+    #[test]
+    fn cadences_select_their_steps() {
+        let c = Cadence::Every {
+            every: 10,
+            from: 25,
+        };
+        let due: Vec<u64> = (0..60).filter(|&k| c.due(k, false)).collect();
+        assert_eq!(due, vec![30, 40, 50]);
+        assert!(Cadence::At(7).due(7, false) && !Cadence::At(7).due(8, false));
+        assert!(Cadence::OnRequest.due(3, true) && !Cadence::OnRequest.due(3, false));
+        let any = Cadence::Any(vec![Cadence::At(3), Cadence::every(5)]);
+        assert_eq!(
+            (0..11).filter(|&k| any.due(k, false)).collect::<Vec<_>>(),
+            vec![0, 3, 5, 10]
+        );
+    }
+
+    #[test]
+    #[should_panic(expected = "declared twice")]
+    fn an_observer_is_declared_once() {
+        ObserverSchedule::new(vec![
+            Declared::new(Observer::Thermo, Cadence::every(2), Needs::STATE),
+            Declared::new(Observer::Thermo, Cadence::every(3), Needs::STATE),
+        ]);
+    }
+
+    fn needs_of(k: u8) -> Needs {
+        [Needs::STEP_RESULTS, Needs::STATE, Needs::STATE_AND_CONTACTS][k as usize % 3]
+    }
+
+    proptest! {
+        /// The plan of a step runs exactly the observers whose cadence is due, and the step
+        /// is fused exactly when none of them reads the state or the diagnostics.
+        #[test]
+        fn the_plan_follows_the_declarations(
+            decl in proptest::collection::vec((0usize..COUNT, 1u64..20, 0u64..50, 0u8..3), 0..12),
+            step in 0u64..200,
+            requested: bool,
+        ) {
+            let mut seen = [false; COUNT];
+            let list: Vec<Declared> = decl
+                .iter()
+                .filter(|d| !std::mem::replace(&mut seen[d.0], true))
+                .map(|&(o, every, from, n)| {
+                    let cadence = if o == Observer::Checkpoint as usize {
+                        Cadence::OnRequest
+                    } else {
+                        Cadence::Every { every, from }
+                    };
+                    Declared::new(ALL[o], cadence, needs_of(n))
+                })
+                .collect();
+            let s = ObserverSchedule::new(list.clone());
+            let p = s.plan(step, requested);
+            let mut sync = false;
+            for d in &list {
+                let due = d.cadence.due(step, requested);
+                prop_assert_eq!(p.runs(d.observer), due);
+                if due {
+                    sync |= d.needs.state || d.needs.diagnostics;
+                    prop_assert!(!d.needs.diagnostics || p.diagnostics);
+                }
+            }
+            prop_assert_eq!(p.fused, !sync);
+            let undeclared = ALL.iter().filter(|o| !list.iter().any(|d| d.observer == **o));
+            for o in undeclared {
+                prop_assert!(!p.runs(*o));
+            }
+            let order: Vec<Observer> = p.due().collect();
+            prop_assert!(order.windows(2).all(|w| w[0] < w[1]));
+        }
+    }
+}
