@@ -175,6 +175,19 @@ pub enum Command {
     },
     /// Write the SVG figures of a run or sweep folder.
     Plot { dir: PathBuf },
+    /// Is a run's flow steady: window means of mean u_x and kinetic energy from its
+    /// thermo.csv with their SEs, and the drift per second from each window on (writes
+    /// RUN/steady.csv).
+    Steady {
+        /// The run folder (its thermo.csv).
+        run: PathBuf,
+        /// Start of the first window [s] (default: the first thermo row).
+        #[arg(long)]
+        from: Option<f64>,
+        /// Window length [s]; many correlation times, and at least 32 thermo rows.
+        #[arg(long, default_value_t = 5.0)]
+        window: f64,
+    },
     /// Particle-steps per second on a developed state, with a breakdown by system.
     Bench {
         scene: PathBuf,

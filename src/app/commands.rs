@@ -167,6 +167,12 @@ pub fn execute(command: Command) -> Result<(), Failure> {
             }
             Ok(())
         }
+        Command::Steady { run, from, window } => {
+            let t = crate::app::steady::report(&run, from, window).map_err(Failure::error)?;
+            print!("{t}");
+            println!("{}", run.join("steady.csv").display());
+            Ok(())
+        }
         Command::Bench {
             scene,
             steps,

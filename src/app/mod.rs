@@ -18,6 +18,7 @@ pub mod run;
 pub mod scene_diff;
 pub mod slurm;
 pub mod speed_error;
+pub mod steady;
 pub mod sweep;
 pub mod sweep_check;
 pub mod sweep_plan;

@@ -5,7 +5,7 @@
 //! from one (partner keys as in [`super::history_stash`]).
 
 use super::history_stash::{self, WALL_KEY};
-use super::pair_list::J_MASK;
+use super::pair_list::{J_MASK, SsList};
 use super::{AdvectProfile, Lists, rows_threads};
 use crate::scene::resolve::Model;
 use crate::state::State;
@@ -36,35 +36,23 @@ impl Lists {
             let part = unsafe { &mut pp.slice(tid, tid + 1)[0] };
             part.clear();
             for i in team::share(tid, m, rows) {
-                for p in ss.start[i] as usize..ss.start[i + 1] as usize {
-                    let h = ss.hist[p];
-                    if h != DVec3::ZERO {
-                        let j = (ss.nbr[p] & J_MASK) as usize;
-                        history_stash::push_pair(part, st.id[i], st.id[j], h);
-                    }
-                }
+                row_histories(ss, st, i, |a, b, h| history_stash::push_pair(part, a, b, h));
             }
         };
         team::run_if(nt > 1, &collect);
         for part in &self.stash_parts[..nt] {
             self.stash.extend(part);
         }
-        for (e, &h) in self.extra.iter().zip(&self.extra_hist) {
-            if h != DVec3::ZERO {
-                if e.glued {
-                    self.stash
-                        .push(st.id[e.a as usize], st.glued.id[e.b as usize], h);
-                } else {
-                    self.stash
-                        .push_pair(st.id[e.a as usize], st.id[e.b as usize], h);
-                }
+        // moved out and back (no allocation) so that the lists can be read meanwhile
+        let mut stash = std::mem::take(&mut self.stash);
+        side_histories(self, st, |a, b, h, mobile| {
+            if mobile {
+                stash.push_pair(a, b, h)
+            } else {
+                stash.push(a, b, h)
             }
-        }
-        for (w, &h) in self.walls.iter().zip(&self.wall_hist) {
-            if h != DVec3::ZERO {
-                self.stash.push(st.id[w.a as usize], WALL_KEY - w.wall, h);
-            }
-        }
+        });
+        self.stash = stash;
     }
 
     /// Put stashed histories onto the new lists (onto the small–small rows too when `rows`).
@@ -120,30 +108,10 @@ impl Lists {
         if !self.history || !self.built {
             return out;
         }
-        let ss = &self.ss;
         for i in 0..st.n_small {
-            for p in ss.start[i] as usize..ss.start[i + 1] as usize {
-                let h = ss.hist[p];
-                if h != DVec3::ZERO {
-                    out.push((st.id[i], st.id[(ss.nbr[p] & J_MASK) as usize], h));
-                }
-            }
+            row_histories(&self.ss, st, i, |a, b, h| out.push((a, b, h)));
         }
-        for (e, &h) in self.extra.iter().zip(&self.extra_hist) {
-            if h != DVec3::ZERO {
-                let partner = if e.glued {
-                    st.glued.id[e.b as usize]
-                } else {
-                    st.id[e.b as usize]
-                };
-                out.push((st.id[e.a as usize], partner, h));
-            }
-        }
-        for (w, &h) in self.walls.iter().zip(&self.wall_hist) {
-            if h != DVec3::ZERO {
-                out.push((st.id[w.a as usize], WALL_KEY - w.wall, h));
-            }
-        }
+        side_histories(self, st, |a, b, h, _| out.push((a, b, h)));
         out
     }
 
@@ -170,5 +138,36 @@ impl Lists {
         self.restore_histories(st, true);
         self.rebuilds = rebuilds;
         self.last_build_step = last_build_step;
+    }
+}
+
+/// The non-zero histories of row `i` of the small–small list, in list order, as
+/// f(owner id, partner id, ξ): what a stash and a checkpoint both read.
+#[inline]
+fn row_histories(ss: &SsList, st: &State, i: usize, mut f: impl FnMut(u32, u32, DVec3)) {
+    for p in ss.start[i] as usize..ss.start[i + 1] as usize {
+        let h = ss.hist[p];
+        if h != DVec3::ZERO {
+            f(st.id[i], st.id[(ss.nbr[p] & J_MASK) as usize], h);
+        }
+    }
+}
+
+/// The non-zero histories of the glued/large pairs, then of the wall pairs, in list order, as
+/// f(owner id, partner key, ξ, both mobile) (partner keys as in [`super::history_stash`]).
+fn side_histories(l: &Lists, st: &State, mut f: impl FnMut(u32, u32, DVec3, bool)) {
+    for (e, &h) in l.extra.iter().zip(&l.extra_hist) {
+        if h != DVec3::ZERO {
+            if e.glued {
+                f(st.id[e.a as usize], st.glued.id[e.b as usize], h, false);
+            } else {
+                f(st.id[e.a as usize], st.id[e.b as usize], h, true);
+            }
+        }
+    }
+    for (w, &h) in l.walls.iter().zip(&l.wall_hist) {
+        if h != DVec3::ZERO {
+            f(st.id[w.a as usize], WALL_KEY - w.wall, h, false);
+        }
     }
 }
