@@ -205,6 +205,33 @@ fn quick_sweep_table_snapshot() {
     insta::with_settings!({snapshot_path => "../snapshots", prepend_module_to_snapshot => false}, {
         insta::assert_snapshot!("quick_sweep_table", rows);
     });
+    // ΔP/P0 and ΔT/T0 of the table are those of the chosen reading (P0, T0 centred on bed
+    // particles), the same numbers `lift` reports under `delta_p`
+    let mut cases = 0;
+    for e in std::fs::read_dir(d.join("out")).unwrap() {
+        let p = e.unwrap().path();
+        let name = p.file_name().unwrap().to_string_lossy().to_string();
+        if !(name.starts_with("lift_") && name.ends_with(".json")) {
+            continue;
+        }
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&p).unwrap()).unwrap();
+        assert_eq!(v["p0_basis"], "centred on bed particles", "{name}");
+        for (k, c) in [("dp_over_p0", "dp_over_p0"), ("dt_over_t0", "dt_over_t0")] {
+            let a = v[k].as_f64().unwrap();
+            let b = v["delta_p"][c]["value"].as_f64().unwrap();
+            // the same P1 and P0, summed from files written with different digits
+            assert!((a - b).abs() <= 1e-5 * b.abs().max(1e-3), "{name} {k}: {a} vs {b}");
+            let (sa, sb) = (
+                v[format!("{k}_avg")]["se"].as_f64().unwrap(),
+                v["delta_p"][c]["se"].as_f64().unwrap(),
+            );
+            // both propagate the same two runs' SEs (different routes): within a factor 1.5
+            assert!(sa / sb > 0.67 && sa / sb < 1.5, "{name} {k} SE: {sa} vs {sb}");
+        }
+        cases += 1;
+    }
+    assert!(cases >= 2, "{cases} lift files");
     for f in [
         "fig7_lift_vs_size.svg",
         "fig9_dP_dT.svg",

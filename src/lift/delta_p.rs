@@ -110,6 +110,17 @@ pub struct DeltaPReport {
     pub scan: Vec<ScanPoint>,
 }
 
+impl DeltaPReport {
+    /// P0 [Pa] and T0 [J] of the chosen reading: the reference run's CG centred on bed
+    /// particles (what `lift` and `sweep.csv` divide by); `None` when the reference run
+    /// recorded no centred parts.
+    pub fn chosen_references(&self) -> Option<(Estimate, Estimate)> {
+        let p = self.readings.iter().find(|r| r.reading == CHOSEN.label())?;
+        let t = self.temperature.iter().find(|t| t.kinetic == "bed")?;
+        Some((p.p0_centred_pa, t.t0_centred_j))
+    }
+}
+
 /// The reading chosen from the physics (docs/delta-p.md): Eq. (10) as written.
 pub const CHOSEN: Reading = Reading::EQ10;
 

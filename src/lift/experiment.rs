@@ -61,6 +61,11 @@ pub struct LiftResult {
     pub p0: Option<Average>,
     pub t0: Option<Average>,
     pub p0_hydrostatic_pa: Option<f64>,
+    /// The P0 and T0 that `dp_over_p0`, `dt_over_t0` and the models divide by: "centred on
+    /// bed particles" (the chosen reading, docs/delta-p.md) or "fixed point y0" (a reference
+    /// run without centred parts); `p0_pa`/`t0_j` are the fixed point's either way.
+    #[serde(default)]
+    pub p0_basis: String,
     pub dp_over_p0: Option<f64>,
     pub dt_over_t0: Option<f64>,
     pub phi: Option<f64>,
@@ -324,12 +329,8 @@ pub fn evaluate(dir: &Path, reference: Option<&Path>, sigma: f64) -> Result<Lift
         {
             r.p0 = average(&ps, dt);
             r.t0 = average(&tts, dt);
-            let p0 = ps.iter().sum::<f64>() / ps.len() as f64;
-            let t0v = tts.iter().sum::<f64>() / tts.len() as f64;
-            r.p0_pa = Some(p0);
-            r.t0_j = Some(t0v);
-            r.dp_over_p0 = Some((r.p1_pa - p0) / p0);
-            r.dt_over_t0 = Some((r.t1_j - t0v) / t0v);
+            r.p0_pa = Some(ps.iter().sum::<f64>() / ps.len() as f64);
+            r.t0_j = Some(tts.iter().sum::<f64>() / tts.len() as f64);
         }
         let whole = [f64::NEG_INFINITY, f64::INFINITY];
         let hydro = r.p0_hydrostatic_pa;
@@ -337,10 +338,38 @@ pub fn evaluate(dir: &Path, reference: Option<&Path>, sigma: f64) -> Result<Lift
             Ok(d) => r.delta_p = Some(d),
             Err(e) => r.delta_p_unavailable = Some(e),
         }
+        // P0 and T0 that ΔP/P0, ΔT/T0 and the models divide by: those of the chosen reading
+        // (centred on bed particles, docs/delta-p.md), else the fixed point's
+        let centred = r.delta_p.as_ref().and_then(|d| d.chosen_references());
+        let refs: Option<[Average; 2]> = match (centred, r.p0, r.t0) {
+            (Some((p0c, t0c)), Some(p0), Some(t0a)) => {
+                r.p0_basis = "centred on bed particles".into();
+                Some([
+                    Average {
+                        mean: p0c.value,
+                        se: p0c.se,
+                        ..p0
+                    },
+                    Average {
+                        mean: t0c.value,
+                        se: t0c.se,
+                        ..t0a
+                    },
+                ])
+            }
+            (None, Some(p0), Some(t0a)) => {
+                r.p0_basis = "fixed point y0".into();
+                Some([p0, t0a])
+            }
+            _ => None,
+        };
+        if let Some([p0, t0a]) = &refs {
+            r.dp_over_p0 = Some((r.p1_pa - p0.mean) / p0.mean);
+            r.dt_over_t0 = Some((r.t1_j - t0a.mean) / t0a.mean);
+        }
         // propagated SEs: v = [P1, T1 | P0, T0], P1 and T1 through their joint series
-        if let (Some((ps, tts, dt)), Some(p0), Some(t0a)) = (&probe, r.p0, r.t0) {
+        if let (Some((ps, tts, dt)), Some(refs)) = (&probe, refs) {
             let s: [&[f64]; 2] = [ps, tts];
-            let refs = [p0, t0a];
             let x = |v: &[f64]| exponent((v[1] - v[3]) / v[3], (v[0] - v[2]) / v[2]);
             r.dp_over_p0_avg = through_series(&|v| (v[0] - v[2]) / v[2], &s, *dt, &refs);
             r.dt_over_t0_avg = through_series(&|v| (v[1] - v[3]) / v[3], &s, *dt, &refs);
@@ -425,7 +454,7 @@ fn report_main(r: &LiftResult) -> String {
         "intruder d_I/d_p = {}, rho_I/rho_p = {}, theta = {} deg, y0 = {} m\n\
          window t = {:.3} .. {:.3} s ({}; flow steady: {})\n\
          F_lift/(m_I g_y) = {:.4} ± {:.4} (over {:.3} s, correlation time {:.4} s, T/tau = {:.0}, resolved: {})\n\
-         dP/P0 = {}, dT/T0 = {} (P1 = {:.1} Pa, P0 = {} Pa, hydrostatic P0 = {} Pa)\n\
+         dP/P0 = {}, dT/T0 = {} (P1 = {:.1} Pa; P0, T0 {}; fixed-point P0 = {} Pa, hydrostatic P0 = {} Pa)\n\
          Eq. (32/33) = {}, Jing = {}, van der Vaart b0=130: {}, b0=93: {} (Σ = {:.4}), Archimedes = {}, φ_I = {}\n",
         r.d_over_dp,
         r.rho_i_over_rho_p,
@@ -444,6 +473,7 @@ fn report_main(r: &LiftResult) -> String {
         pm(r.dp_over_p0, r.dp_over_p0_avg),
         pm(r.dt_over_t0, r.dt_over_t0_avg),
         r.p1_pa,
+        r.p0_basis,
         o(r.p0_pa),
         o(r.p0_hydrostatic_pa),
         pm(r.eq33, r.eq33_avg),

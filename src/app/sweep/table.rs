@@ -175,8 +175,8 @@ pub fn write_table(
     );
     s += "# lift = F_lift/(m_I g_y) = 1 - <F_s,y>/(m_I g_y), lift_se its standard error s sqrt(2 tau/N) with tau the integrated autocorrelation time; spring_over_weight = -<F_s,y>/(m_I g_y) (paper's F_s, Fig. 6)\n";
     s += "# <x>_se: standard error; <x>_avg_s: averaging time [s] (derived numbers: of their least resolved input); <x>_tau_s: integrated autocorrelation time [s]; lift_t_over_tau = T/tau; <x>_resolved: T/tau >= 50 and the block-averaging cross-check agrees (docs/statistics.md)\n";
-    s += "# p1_pa, t1_j: the intruder run's probe P [Pa] and T [J] over the window; p0_pa, t0_j: the reference run's at the same place; SEs of dp_over_p0, dt_over_t0, eq32_33, f_bn_over_weight, neutral_rho_i_over_rho_p by the delta method (P1, T1 through their joint series); jing_se, vdv_*_se, archimedes_se are empty (phi, phi_I, I_theta, mu carry no SE)\n";
-    s += "# dp_over_p0, dt_over_t0: intruder run minus reference run at the intruder position; eq32_33 = (2 - exp(-dT/T0 + dP/P0)) rho_p/rho_I\n";
+    s += "# p1_pa, t1_j: the intruder run's probe P [Pa] and T [J] over the window; p0_pa, t0_j: the reference run's at the fixed point y0 (not what dp_over_p0 divides by); SEs of dp_over_p0, dt_over_t0, eq32_33, f_bn_over_weight, neutral_rho_i_over_rho_p by the delta method (P1, T1 through their joint series); jing_se, vdv_*_se, archimedes_se are empty (phi, phi_I, I_theta, mu carry no SE)\n";
+    s += "# dp_over_p0, dt_over_t0: intruder run minus reference run at the intruder position, over P0 and T0 of the reference run centred on bed particles (the chosen reading, docs/delta-p.md; lift_*.json p0_basis says which P0 a case used); eq32_33 = (2 - exp(-dT/T0 + dP/P0)) rho_p/rho_I\n";
     s += &format!(
         "# jing: Eq. (7) times phi; vdv_*: van der Vaart Eq. (5)-(6) with phi_I from the radical Voronoi cell, Saffman scale Sigma = {:.6} (S = Sigma rho_p g_y d_p^2)\n",
         sw.vdv_sigma.unwrap_or(std::f64::consts::PI / 6.0)
