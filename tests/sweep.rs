@@ -221,13 +221,19 @@ fn quick_sweep_table_snapshot() {
             let a = v[k].as_f64().unwrap();
             let b = v["delta_p"][c]["value"].as_f64().unwrap();
             // the same P1 and P0, summed from files written with different digits
-            assert!((a - b).abs() <= 1e-5 * b.abs().max(1e-3), "{name} {k}: {a} vs {b}");
+            assert!(
+                (a - b).abs() <= 1e-5 * b.abs().max(1e-3),
+                "{name} {k}: {a} vs {b}"
+            );
             let (sa, sb) = (
                 v[format!("{k}_avg")]["se"].as_f64().unwrap(),
                 v["delta_p"][c]["se"].as_f64().unwrap(),
             );
             // both propagate the same two runs' SEs (different routes): within a factor 1.5
-            assert!(sa / sb > 0.67 && sa / sb < 1.5, "{name} {k} SE: {sa} vs {sb}");
+            assert!(
+                sa / sb > 0.67 && sa / sb < 1.5,
+                "{name} {k} SE: {sa} vs {sb}"
+            );
         }
         cases += 1;
     }

@@ -94,7 +94,15 @@ pub fn run_system(sim: &mut Sim, s: System, diag: bool, fuse: bool) {
             let g = sim.model.gravity_at(sim.state.step);
             gravity::apply(&mut sim.state, &sim.model, g);
         }
-        System::Contact if fused_end::applies(sim, fuse, diag) => {
+        System::Contact
+            if fused_end::applies(
+                &sim.lists,
+                &sim.state,
+                sim.schedule.systems.contains(&System::Tether),
+                fuse,
+                diag,
+            ) =>
+        {
             let g_next = sim.model.gravity_at(sim.state.step + 1);
             fused_end::contact_and_finish(
                 &mut sim.state,

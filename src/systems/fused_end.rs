@@ -29,7 +29,6 @@
 //! second pass over scattered boundary particles costs more than the far ones save).
 
 use crate::scene::resolve::Model;
-use crate::sim::Sim;
 use crate::state::{Kin, State};
 use crate::systems::broadphase::pair_list::CrossShare;
 use crate::systems::broadphase::{Accum, Lists};
@@ -100,18 +99,15 @@ impl FusedEnd<'_> {
     }
 }
 
-/// Whether the coming contact pass of `sim` can do the end of step too (see the module doc):
-/// a fused step (`fuse`) without a tether, one block per thread on a team that runs its parts
-/// concurrently, no large particles and no serial-pass pairs.
-pub fn applies(sim: &Sim, fuse: bool, diag: bool) -> bool {
-    let (l, st) = (&sim.lists, &sim.state);
+/// Whether the coming contact pass over `l` and `st` can do the end of step too (see the
+/// module doc): a fused step (`fuse`) without a tether system between contact and kick
+/// (`tether`), one block per thread on a team that runs its parts concurrently, no large
+/// particles and no serial-pass pairs.
+pub fn applies(l: &Lists, st: &State, tether: bool, fuse: bool, diag: bool) -> bool {
     let nb = l.ss.n_blocks();
     fuse && !diag
         && l.built
-        && !sim
-            .schedule
-            .systems
-            .contains(&crate::schedule::System::Tether)
+        && !tether
         && nb >= 2
         && team::concurrent() == nb
         && st.n() == st.n_small

@@ -1,4 +1,4 @@
-//! The systems of the step, in the order the schedule ([`crate::schedule`]) runs them.
+//! The systems of the step (their order: the schedule, `src/schedule/mod.rs`).
 
 pub mod broadphase;
 pub mod contact;
