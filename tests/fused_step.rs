@@ -137,3 +137,41 @@ fn stepped(
         s
     })
 }
+
+/// Above `systems::PAR_MIN_PARTICLES` (100,000) the opening kick–drift and gravity of an
+/// unfused step run on the thread team too (the one parallel layer inside the step): per
+/// particle, so 1 and 2 threads agree to the bit on a 128,000-particle bed (the falling
+/// lattice of its first steps: what is compared is those two passes, contacts or not).
+#[test]
+fn a_large_bed_steps_bit_identically_on_1_and_2_threads() {
+    let text = std::fs::read_to_string("scenes/scaling/chute_128k.ron").unwrap();
+    let run = |threads| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let mut s = sim(&text);
+            assert!(s.state.n() > granlift::systems::PAR_MIN_PARTICLES);
+            for _ in 0..30 {
+                s.step(true);
+            }
+            s
+        })
+    };
+    let (a, b) = (run(1), run(2));
+    assert_eq!(a.state.n(), b.state.n());
+    let bits = |s: &granlift::sim::Sim| -> Vec<u64> {
+        (0..s.state.n())
+            .flat_map(|k| {
+                let (kin, f, t) = (&s.state.kin[k], s.state.f[k], s.state.t[k]);
+                [kin.x, kin.v, kin.w, f, t]
+                    .into_iter()
+                    .flat_map(|v| v.to_array().map(f64::to_bits))
+            })
+            .collect()
+    };
+    assert!(bits(&a) == bits(&b), "1 and 2 threads differ");
+    // the particles moved (the passes ran)
+    assert!(a.state.kin.iter().any(|k| k.v.y != 0.0));
+}

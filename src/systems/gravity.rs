@@ -4,26 +4,23 @@
 
 use crate::scene::resolve::Model;
 use crate::state::State;
+use crate::systems::team::{self, SharedMut};
 use glam::DVec3;
-use rayon::prelude::*;
 
-/// Set f = m g, τ = 0.
+/// Set f = m g, τ = 0 (on the thread team for large beds; per particle, so the bits do not
+/// depend on it).
 pub fn apply(st: &mut State, model: &Model, g: DVec3) {
     let mass = &model.sp_mass;
-    let body = |((f, t), s): ((&mut DVec3, &mut DVec3), &u8)| {
-        *f = g * mass[*s as usize];
-        *t = DVec3::ZERO;
-    };
-    if crate::systems::parallel_pass(st.n()) {
-        st.f.par_iter_mut()
-            .zip(st.t.par_iter_mut())
-            .zip(st.species.par_iter())
-            .with_min_len(4096)
-            .for_each(body);
-    } else {
-        st.f.iter_mut()
-            .zip(st.t.iter_mut())
-            .zip(st.species.iter())
-            .for_each(body);
-    }
+    let n = st.n();
+    let species = &st.species;
+    let (fp, tp) = (SharedMut::new(&mut st.f), SharedMut::new(&mut st.t));
+    team::run_if(crate::systems::parallel_pass(n), &|tid, m| {
+        let r = team::share(tid, m, n);
+        // SAFETY: the threads' shares are disjoint ranges of f and t, which outlive the pass.
+        let (f, t) = unsafe { (fp.slice(r.start, r.end), tp.slice(r.start, r.end)) };
+        for ((f, t), s) in f.iter_mut().zip(t.iter_mut()).zip(&species[r]) {
+            *f = g * mass[*s as usize];
+            *t = DVec3::ZERO;
+        }
+    });
 }

@@ -17,39 +17,28 @@ use crate::systems::broadphase::{Accum, RebuildView};
 use crate::systems::contact::prefetch;
 use crate::systems::team::{self, SharedMut};
 use glam::DVec3;
-use rayon::prelude::*;
 
-/// (x, v, ω), (F, τ), species of one particle, as zipped by the kick–drift loop.
-type KickDriftItem<'a> = ((&'a mut Kin, (&'a DVec3, &'a DVec3)), &'a u8);
 fn per_species(model: &Model) -> (&[f64], &[f64]) {
     (&model.sp_inv_mass, &model.sp_inv_inertia)
 }
 
-/// First half kick and drift.
+/// First half kick and drift (on the thread team for large beds; per particle, so the bits
+/// do not depend on it).
 pub fn kick_drift(st: &mut State, model: &Model) {
     let (im, ii) = per_species(model);
     let h = 0.5 * model.dt;
     let dt = model.dt;
-    let body = |((k, (f, t)), s): KickDriftItem| {
-        let s = *s as usize;
-        k.v += *f * (im[s] * h);
-        k.w += *t * (ii[s] * h);
-        k.x += k.v * dt;
-    };
-    if crate::systems::parallel_pass(st.n()) {
-        st.kin
-            .par_iter_mut()
-            .zip(st.f.par_iter().zip(st.t.par_iter()))
-            .zip(st.species.par_iter())
-            .with_min_len(4096)
-            .for_each(body);
-    } else {
-        st.kin
-            .iter_mut()
-            .zip(st.f.iter().zip(st.t.iter()))
-            .zip(st.species.iter())
-            .for_each(body);
-    }
+    let (f, t, species) = (&st.f, &st.t, &st.species);
+    team::for_each_mut(
+        crate::systems::parallel_pass(st.kin.len()),
+        &mut st.kin,
+        |k, kin| {
+            let s = species[k] as usize;
+            kin.v += f[k] * (im[s] * h);
+            kin.w += t[k] * (ii[s] * h);
+            kin.x += kin.v * dt;
+        },
+    );
 }
 
 /// What [`finish`] does after adding the cross-block force shares.

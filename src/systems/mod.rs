@@ -14,8 +14,9 @@ pub mod watchdog;
 /// parallel). Results do not depend on it.
 pub const PAR_MIN_PARTICLES: usize = 100_000;
 
-/// Run per-particle passes in parallel for `n` particles?
+/// Run per-particle passes on the thread team for `n` particles? (The team is the one
+/// parallel layer inside the step; rayon only sizes it, `team::threads`.)
 #[inline]
 pub fn parallel_pass(n: usize) -> bool {
-    n >= PAR_MIN_PARTICLES && rayon::current_num_threads() > 1
+    n >= PAR_MIN_PARTICLES && team::threads() > 1
 }
