@@ -114,11 +114,10 @@ fn write_thermo(dir: &std::path::Path, t_end: f64, seed: u64) {
     let mut s = String::from(
         "# granlift thermo (synthetic)\nstep,t_s,kinetic_energy_j,mean_ux_m_s,contacts,max_overlap_over_d\n",
     );
-    for k in 0..t.len() {
+    for (k, tk) in t.iter().enumerate() {
         s += &format!(
-            "{},{:e},{:e},{:e},100,0.01\n",
+            "{},{tk:e},{:e},{:e},100,0.01\n",
             k * 10000,
-            t[k],
             c[1].1[k],
             c[0].1[k]
         );
@@ -198,7 +197,7 @@ fn a_flat_series_is_called_steady_from_its_start_nine_times_in_ten() {
     for seed in 0..300 {
         let (t, c) = series(60.0, |_| 3.0, 0.01, 1000 + seed);
         match analyse(&t, &c, DT, 0.0, 5.0).unwrap().steady_from {
-            Some(t) if t == 0.0 => first += 1,
+            Some(0.0) => first += 1,
             None => never += 1,
             _ => {}
         }
