@@ -154,14 +154,25 @@ fn the_command_writes_steady_csv_and_refuses_bad_input() {
     assert!(out.contains("mean_ux_m_s\n") && out.contains("kinetic_energy_j\n"));
     let csv = std::fs::read_to_string(d.join("steady.csv")).unwrap();
     assert!(csv.starts_with("# granlift"));
-    assert!(csv.contains("\nseries,t0_s,t1_s,mean,se,tau_s,t_over_tau,tail_slope_per_s"));
-    // 6 windows per series
-    assert_eq!(
-        csv.lines()
-            .filter(|l| l.starts_with("mean_ux_m_s,"))
-            .count(),
-        6
-    );
+    // a table of numbers the strict reader reads: 6 windows, both series
+    let tab = granlift::output::reader::Table::read(&d.join("steady.csv")).unwrap();
+    assert_eq!(tab.rows.len(), 6);
+    assert_eq!(tab.column("t0_s").unwrap()[1], 5.0);
+    for c in [
+        "ux_mean",
+        "ux_se",
+        "ke_tail_slope_per_s",
+        "ke_tail_chi2_per_dof",
+    ] {
+        assert!(tab.has(c), "{c}");
+    }
+    let se = tab.column("ux_se").unwrap();
+    assert!(se.iter().all(|s| *s > 0.0 && s.is_finite()));
+    // `granlift plot` draws the development from it
+    let o = granlift(&["plot", d.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let svg = std::fs::read_to_string(d.join("fig_steady_ux.svg")).unwrap();
+    assert!(svg.contains("window means") && svg.contains("mean u_x [m/s]"));
 
     // a window too short for an SE
     let o = granlift(&["steady", d.to_str().unwrap(), "--window", "1"]);

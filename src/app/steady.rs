@@ -270,28 +270,64 @@ pub fn report(run: &Path, from: Option<f64>, window_s: f64) -> Result<String, St
     Ok(table(&st))
 }
 
+/// The column prefix of a series in `steady.csv`.
+pub fn prefix(series: &str) -> &'static str {
+    match series {
+        "mean_ux_m_s" => "ux",
+        "kinetic_energy_j" => "ke",
+        _ => "x",
+    }
+}
+
 fn csv(st: &Steady, run: &Path) -> String {
     let mut s = format!(
         "# granlift {} steady: windows of thermo.csv\n",
         env!("CARGO_PKG_VERSION")
     );
     s += &format!("# {}\n", Provenance::current().header_line());
-    s += &format!("# run {} window {} s\n", run.display(), st.window_s);
-    s += "# series: thermo column; t0_s, t1_s: window; mean, se: its mean and standard error (integrated autocorrelation time);\n";
-    s += "# tau_s: that correlation time; t_over_tau: window length over tau;\n";
-    s += "# tail_slope_per_s, tail_slope_se_per_s: weighted line through this and every later window mean, over its weighted mean (relative drift per second; NaN under 5 windows);\n";
-    s += "# tail_chi2_per_dof: the scatter of those window means about the line\n";
-    s += "series,t0_s,t1_s,mean,se,tau_s,t_over_tau,tail_slope_per_s,tail_slope_se_per_s,tail_chi2_per_dof\n";
+    s += &format!(
+        "# run {} window {} s; steady from {}\n",
+        run.display(),
+        st.window_s,
+        st.steady_from
+            .map_or("never (not steady)".to_string(), |t| format!("t = {t} s"))
+    );
+    s +=
+        "# t0_s, t1_s: the window; per series (ux: mean_ux_m_s [m/s], ke: kinetic_energy_j [J]):\n";
+    s += "# <p>_mean, <p>_se: the window mean and its standard error (pooled correlation time); <p>_tau_s: that time; <p>_t_over_tau: window over it;\n";
+    s += "# <p>_tail_slope_per_s, <p>_tail_slope_se_per_s: the line through this and every later window mean, over their mean (relative drift per second; NaN under 5 windows);\n";
+    s += "# <p>_tail_chi2_per_dof: the scatter of those window means about the line in units of their SEs\n";
+    let mut head = vec!["t0_s".to_string(), "t1_s".to_string()];
     for r in &st.series {
-        for (k, w) in r.windows.iter().enumerate() {
+        let p = prefix(&r.name);
+        for c in [
+            "mean",
+            "se",
+            "tau_s",
+            "t_over_tau",
+            "tail_slope_per_s",
+            "tail_slope_se_per_s",
+            "tail_chi2_per_dof",
+        ] {
+            head.push(format!("{p}_{c}"));
+        }
+    }
+    s += &head.join(",");
+    s += "\n";
+    for k in 0..st.series[0].windows.len() {
+        let w0 = &st.series[0].windows[k];
+        let mut row = vec![w0.t0.to_string(), w0.t1.to_string()];
+        for r in &st.series {
+            let w = &r.windows[k];
             let (b, e, c) = r.tails.get(k).map_or((f64::NAN, f64::NAN, f64::NAN), |t| {
                 (t.slope / t.mean, t.se / t.mean.abs(), t.chi2_per_dof)
             });
-            s += &format!(
-                "{},{},{},{:e},{:e},{:e},{:e},{:e},{:e},{:e}\n",
-                r.name, w.t0, w.t1, w.mean, w.se, w.tau_s, w.t_over_tau, b, e, c
-            );
+            for v in [w.mean, w.se, w.tau_s, w.t_over_tau, b, e, c] {
+                row.push(format!("{v:e}"));
+            }
         }
+        s += &row.join(",");
+        s += "\n";
     }
     s
 }

@@ -4,6 +4,7 @@
 //! its drawing (chart, error bars, the legend beside the chart, tick labels).
 
 mod run_figures;
+mod steady_figure;
 mod sweep_figures;
 
 pub use run_figures::plot_run;

@@ -72,10 +72,11 @@ fn plot_w_study(dir: &Path, d_p: f64, files: &mut Vec<String>) -> Result<(), Str
     Ok(())
 }
 
-/// The figures of a run folder: Fig. 3 (the w study), Fig. 5 (profiles) and Fig. 11
-/// (pressure histogram).
+/// The figures of a run folder: the flow's development (`steady.csv`), Fig. 3 (the w
+/// study), Fig. 5 (profiles) and Fig. 11 (pressure histogram).
 pub fn plot_run(dir: &Path) -> Result<Vec<String>, String> {
     let mut files = vec![];
+    super::steady_figure::plot_steady(dir, &mut files)?;
     // every file is optional (a run writes what its scene asks for), but one that is there
     // must be well formed: a malformed value is an error with file, line and column
     let sp = dir.join("summary.json");
