@@ -59,7 +59,7 @@ fn a_flat_series_is_steady_from_its_start() {
     let st = analyse(&t, &c, DT, 0.0, 5.0).unwrap();
     assert_eq!(st.series[0].windows.len(), 12);
     assert!(st.steady_from.is_some());
-    let tr = st.series[0].tails[0];
+    let tr = st.series[0].tails[0].unwrap();
     assert!(tr.slope.abs() < 3.0 * tr.se, "{tr:?}");
     for w in &st.series[0].windows {
         assert!(w.t_over_tau > 5.0, "{w:?}");
@@ -73,7 +73,7 @@ fn a_linear_drift_is_measured_and_not_steady() {
     let (t, c) = series(60.0, |t| 3.0 + b * t, 0.01, 2);
     let st = analyse(&t, &c, DT, 0.0, 5.0).unwrap();
     assert_eq!(st.steady_from, None);
-    let tr = st.series[0].tails[0];
+    let tr = st.series[0].tails[0].unwrap();
     assert!((tr.slope - b).abs() < 3.0 * tr.se, "{tr:?} against {b}");
     assert!(tr.slope > 10.0 * tr.se, "the drift is resolved: {tr:?}");
 }
@@ -88,7 +88,7 @@ fn an_exponential_approach_is_steady_once_the_drift_falls_below_its_error() {
     let from = st.steady_from.expect("steady at the end");
     assert!(from > 10.0 && from < 75.0, "steady from {from}");
     // the early drift is negative and resolved
-    let tr = st.series[0].tails[0];
+    let tr = st.series[0].tails[0].unwrap();
     assert!(tr.slope < -3.0 * tr.se, "{tr:?}");
 }
 
@@ -101,7 +101,7 @@ fn the_drift_error_is_calibrated_on_correlated_noise() {
     for seed in 0..400 {
         let (t, c) = series(60.0, |_| 3.0, 0.01, 100 + seed);
         let st = analyse(&t, &c, DT, 0.0, 5.0).unwrap();
-        let tr = st.series[0].tails[0];
+        let tr = st.series[0].tails[0].unwrap();
         z.push(tr.slope / tr.se);
     }
     let n = z.len() as f64;
@@ -188,6 +188,22 @@ fn the_command_writes_steady_csv_and_refuses_bad_input() {
     let o = granlift(&["steady", e.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&o.stderr).contains("thermo.csv"));
+    // --from before the series
+    let o = granlift(&["steady", d.to_str().unwrap(), "--from=-3"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("outside the thermo series"));
+    // a NaN names its line (data row 4 is line 6: one comment line, the header)
+    let good = std::fs::read_to_string(d.join("thermo.csv")).unwrap();
+    let mut lines: Vec<String> = good.lines().map(String::from).collect();
+    let mut f: Vec<String> = lines[5].split(',').map(String::from).collect();
+    f[3] = "NaN".into();
+    lines[5] = f.join(",");
+    std::fs::write(d.join("thermo.csv"), lines.join("\n") + "\n").unwrap();
+    let o = granlift(&["steady", d.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("thermo.csv:6: mean_ux_m_s is NaN"), "{err}");
+    std::fs::write(d.join("thermo.csv"), good).unwrap();
     // a corrupt row names its line
     let mut text = std::fs::read_to_string(d.join("thermo.csv")).unwrap();
     text = text.replacen("100,0.01\n", "100,zz\n", 1);

@@ -52,9 +52,13 @@ impl StopRule {
         })
     }
 
-    /// Is `step` a check step?
-    pub fn due(&self, step: u64) -> bool {
-        step > 0 && step.is_multiple_of(self.check_every)
+    /// The check steps: every `check_every` steps from t = 0, never step 0 (what the
+    /// runner declares for its adaptive-stop observer).
+    pub fn cadence(&self) -> crate::schedule::Cadence {
+        crate::schedule::Cadence::Every {
+            every: self.check_every,
+            from: 1,
+        }
     }
 
     /// The lift SE over the tether series in `tether.csv` from the averaging start, the
@@ -106,7 +110,8 @@ mod tests {
             weight: 1.0,
             dt_sample: 1e-4,
         };
-        assert!(!r.due(0) && !r.due(999) && r.due(1000) && r.due(5000) && !r.due(5001));
+        let due = |k| r.cadence().due(k, false);
+        assert!(!due(0) && !due(999) && due(1000) && due(5000) && !due(5001));
     }
 
     #[test]

@@ -46,13 +46,17 @@ impl ProbeConfig {
         }
     }
 
-    /// Whether a probe samples at `step` (the force evaluation of that step must record
-    /// the contacts).
-    pub fn due(&self, step: u64) -> bool {
-        let d = |c: Option<(u64, u64)>| {
-            c.is_some_and(|(every, start)| step >= start && step.is_multiple_of(every))
-        };
-        d(self.cg.map(|c| (c.0, c.1))) || d(self.point) || d(self.wstudy)
+    /// The steps at which some probe samples (each probe every `every` steps from its start;
+    /// the force evaluation of those steps must record the contacts): `None` without probes.
+    /// What the runner declares for its probe observer.
+    pub fn cadence(&self) -> Option<crate::schedule::Cadence> {
+        let v: Vec<crate::schedule::Cadence> =
+            [self.cg.map(|c| (c.0, c.1)), self.point, self.wstudy]
+                .into_iter()
+                .flatten()
+                .map(|(every, from)| crate::schedule::Cadence::Every { every, from })
+                .collect();
+        (!v.is_empty()).then_some(crate::schedule::Cadence::Any(v))
     }
 }
 
@@ -84,9 +88,6 @@ impl ProbeSet {
         slab: Option<&SlabAccumulator>,
     ) {
         let step = sim.state.step;
-        if !cfg.due(step) {
-            return;
-        }
         let frame = frame_of(sim);
         let t = sim.time();
         let d_p = sim.model.d_ref;

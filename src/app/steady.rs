@@ -2,7 +2,7 @@
 //! u_x of the mobile particles) cut into consecutive windows of W seconds; in each window the
 //! mean with its standard error from the integrated autocorrelation time (estimated once
 //! over all windows, [`windows`]); the drift b (per second, relative to the mean) from a
-//! weighted least-squares line through the window means, over every tail of windows.
+//! least-squares line through the window means, over every tail of windows.
 //!
 //! The line through the K window means (equal weights, the windows being of equal length):
 //! b = Σ (t − t̄)(m − m̄) / S_tt, S_tt = Σ (t − t̄)². Its SE is the larger of the one from the
@@ -13,9 +13,12 @@
 //! T/τ is reported). With few windows b/SE is t-distributed with ν degrees of freedom.
 //!
 //! "Steady from t_s": the earliest window start from which the trend over the remaining
-//! windows (at least [`MIN_TAIL`]) is within 2 SE of zero for both series, and stays so for
-//! every later start with enough windows left. A flow that drifts slower than its SE can resolve looks steady: the SE of the
-//! drift is printed with it.
+//! windows (at least [`MIN_TAIL`]) is within 2 SE of zero for both series (later starts are
+//! not required to be flat too: with many correlated tests at 2 SE a flat series would fail
+//! one too often). On a flat series (AR(1) noise, 12 windows of 9–17 τ; `tests/steady.rs`)
+//! that is the first window in 88 % of 300 replicas, as two tests at 2 SE should give. A flow
+//! that drifts slower than its SE can resolve looks steady: the SE of the drift is printed
+//! with it.
 //!
 //! Writes `RUN/steady.csv` atomically (its header names the columns) and prints a table.
 
@@ -62,8 +65,9 @@ pub struct Trend {
 pub struct SeriesReport {
     pub name: String,
     pub windows: Vec<Window>,
-    /// The trend over windows k.. for every k with at least [`MIN_TAIL`] windows left.
-    pub tails: Vec<Trend>,
+    /// The trend over windows k.. for every k with at least [`MIN_TAIL`] windows left, by k
+    /// (`None` where a window SE is zero or not finite).
+    pub tails: Vec<Option<Trend>>,
 }
 
 /// The whole analysis.
@@ -123,10 +127,13 @@ pub fn windows(
 ) -> Result<Vec<Window>, String> {
     let t_end = t.last().copied().unwrap_or(from);
     let mut spans = vec![];
-    let mut t0 = from;
-    // a window [t0, t1) is complete when its last sample, t1 − dt, exists
-    while t0 + window_s <= t_end + 1.5 * dt {
-        let t1 = t0 + window_s;
+    // window k is [from + k W, from + (k + 1) W) (no accumulated rounding); it is complete
+    // when its last sample, t1 − dt, exists
+    for k in 0.. {
+        let (t0, t1) = (from + k as f64 * window_s, from + (k + 1) as f64 * window_s);
+        if t1 > t_end + 1.5 * dt {
+            break;
+        }
         let sel: Vec<f64> = (0..t.len())
             .filter(|&i| t[i] > t0 - 0.5 * dt && t[i] <= t1 - 0.5 * dt)
             .map(|i| x[i])
@@ -138,7 +145,6 @@ pub fn windows(
             ));
         }
         spans.push((t0, t1, sel));
-        t0 = t1;
     }
     let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
     let pooled: Vec<f64> = spans
@@ -199,7 +205,7 @@ pub fn analyse(
     for (name, x) in columns {
         let w = windows(t, x, dt, from, window_s)?;
         let tails = (0..(w.len() + 1).saturating_sub(MIN_TAIL))
-            .filter_map(|k| {
+            .map(|k| {
                 let s = &w[k..];
                 let tm: Vec<f64> = s.iter().map(|w| 0.5 * (w.t0 + w.t1)).collect();
                 let m: Vec<f64> = s.iter().map(|w| w.mean).collect();
@@ -217,7 +223,7 @@ pub fn analyse(
     let flat = |k: usize| {
         series
             .iter()
-            .all(|s| s.tails[k].slope.abs() <= 2.0 * s.tails[k].se)
+            .all(|s| s.tails[k].is_some_and(|t| t.slope.abs() <= 2.0 * t.se))
     };
     // the earliest start whose tail is flat
     let steady_from = (0..n_tails)
@@ -246,9 +252,10 @@ pub fn report(run: &Path, from: Option<f64>, window_s: f64) -> Result<String, St
     }
     let dt = (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64;
     let from = from.unwrap_or(t[0]);
-    if !from.is_finite() || from >= t[t.len() - 1] {
+    if !from.is_finite() || from < t[0] - 0.5 * dt || from >= t[t.len() - 1] {
         return Err(format!(
-            "--from {from} s is not before the last thermo row (t = {} s)",
+            "--from {from} s is outside the thermo series (t = {} .. {} s)",
+            t[0],
             t[t.len() - 1]
         ));
     }
@@ -256,6 +263,17 @@ pub fn report(run: &Path, from: Option<f64>, window_s: f64) -> Result<String, St
         .iter()
         .map(|c| tab.column(c).map(|v| (c.to_string(), v)))
         .collect::<Result<_, _>>()?;
+    // granlift writes NaN for an undefined figure; a series with one has no trend
+    for (name, v) in std::iter::once(("t_s".to_string(), t.clone())).chain(cols.iter().cloned()) {
+        if let Some(k) = v.iter().position(|x| !x.is_finite()) {
+            return Err(format!(
+                "{}:{}: {name} is {} (not a finite number); steady needs finite values",
+                path.display(),
+                tab.lines[k],
+                v[k]
+            ));
+        }
+    }
     let st = analyse(&t, &cols, dt, from, window_s)?;
     if st.series[0].windows.len() < MIN_TAIL {
         return Err(format!(
@@ -319,9 +337,14 @@ fn csv(st: &Steady, run: &Path) -> String {
         let mut row = vec![w0.t0.to_string(), w0.t1.to_string()];
         for r in &st.series {
             let w = &r.windows[k];
-            let (b, e, c) = r.tails.get(k).map_or((f64::NAN, f64::NAN, f64::NAN), |t| {
-                (t.slope / t.mean, t.se / t.mean.abs(), t.chi2_per_dof)
-            });
+            let (b, e, c) = r
+                .tails
+                .get(k)
+                .copied()
+                .flatten()
+                .map_or((f64::NAN, f64::NAN, f64::NAN), |t| {
+                    (t.slope / t.mean, t.se / t.mean.abs(), t.chi2_per_dof)
+                });
             for v in [w.mean, w.se, w.tau_s, w.t_over_tau, b, e, c] {
                 row.push(format!("{v:e}"));
             }
@@ -340,13 +363,18 @@ fn table(st: &Steady) -> String {
             r.name
         );
         for (k, w) in r.windows.iter().enumerate() {
-            let drift = r.tails.get(k).map_or(String::new(), |t| {
-                format!(
-                    "{:+.3} ± {:.3}",
-                    100.0 * t.slope / t.mean,
-                    100.0 * t.se / t.mean.abs()
-                )
-            });
+            let drift = r
+                .tails
+                .get(k)
+                .copied()
+                .flatten()
+                .map_or(String::new(), |t| {
+                    format!(
+                        "{:+.3} ± {:.3}",
+                        100.0 * t.slope / t.mean,
+                        100.0 * t.se / t.mean.abs()
+                    )
+                });
             s += &format!(
                 "  {:7.2}–{:7.2} s  {:.5e} ± {:.1e}  {:6.0}   {drift}\n",
                 w.t0, w.t1, w.mean, w.se, w.t_over_tau

@@ -112,12 +112,13 @@ pub struct DeltaPReport {
 
 impl DeltaPReport {
     /// P0 [Pa] and T0 [J] of the chosen reading: the reference run's CG centred on bed
-    /// particles (what `lift` and `sweep.csv` divide by); `None` when the reference run
-    /// recorded no centred parts.
+    /// particles (what `lift` and `sweep.csv` divide by); `None` when the report lacks the
+    /// chosen reading or the bed temperature, or either is not finite.
     pub fn chosen_references(&self) -> Option<(Estimate, Estimate)> {
         let p = self.readings.iter().find(|r| r.reading == CHOSEN.label())?;
         let t = self.temperature.iter().find(|t| t.kinetic == "bed")?;
-        Some((p.p0_centred_pa, t.t0_centred_j))
+        let ok = |e: &Estimate| e.value.is_finite() && e.se.is_finite() && e.value != 0.0;
+        (ok(&p.p0_centred_pa) && ok(&t.t0_centred_j)).then_some((p.p0_centred_pa, t.t0_centred_j))
     }
 }
 

@@ -341,32 +341,39 @@ pub fn evaluate(dir: &Path, reference: Option<&Path>, sigma: f64) -> Result<Lift
         // P0 and T0 that ΔP/P0, ΔT/T0 and the models divide by: those of the chosen reading
         // (centred on bed particles, docs/delta-p.md), else the fixed point's
         let centred = r.delta_p.as_ref().and_then(|d| d.chosen_references());
+        let (p0_mean, t0_mean) = match centred {
+            Some((p, t)) => (Some(p.value), Some(t.value)),
+            None => (r.p0_pa, r.t0_j),
+        };
+        if let (Some(p0), Some(t0v)) = (p0_mean, t0_mean) {
+            r.p0_basis = if centred.is_some() {
+                "centred on bed particles"
+            } else {
+                "fixed point y0"
+            }
+            .into();
+            r.dp_over_p0 = Some((r.p1_pa - p0) / p0);
+            r.dt_over_t0 = Some((r.t1_j - t0v) / t0v);
+        }
+        // the references with their SEs for the propagation (a reference series of 32 samples
+        // or more); the centred P0 and T0 carry the averaging time, τ and resolution of the
+        // same reference run's fixed-point series, which their SEs were computed beside
         let refs: Option<[Average; 2]> = match (centred, r.p0, r.t0) {
-            (Some((p0c, t0c)), Some(p0), Some(t0a)) => {
-                r.p0_basis = "centred on bed particles".into();
-                Some([
-                    Average {
-                        mean: p0c.value,
-                        se: p0c.se,
-                        ..p0
-                    },
-                    Average {
-                        mean: t0c.value,
-                        se: t0c.se,
-                        ..t0a
-                    },
-                ])
-            }
-            (None, Some(p0), Some(t0a)) => {
-                r.p0_basis = "fixed point y0".into();
-                Some([p0, t0a])
-            }
+            (Some((p0c, t0c)), Some(p0), Some(t0a)) => Some([
+                Average {
+                    mean: p0c.value,
+                    se: p0c.se,
+                    ..p0
+                },
+                Average {
+                    mean: t0c.value,
+                    se: t0c.se,
+                    ..t0a
+                },
+            ]),
+            (None, Some(p0), Some(t0a)) => Some([p0, t0a]),
             _ => None,
         };
-        if let Some([p0, t0a]) = &refs {
-            r.dp_over_p0 = Some((r.p1_pa - p0.mean) / p0.mean);
-            r.dt_over_t0 = Some((r.t1_j - t0a.mean) / t0a.mean);
-        }
         // propagated SEs: v = [P1, T1 | P0, T0], P1 and T1 through their joint series
         if let (Some((ps, tts, dt)), Some(refs)) = (&probe, refs) {
             let s: [&[f64]; 2] = [ps, tts];
@@ -473,7 +480,11 @@ fn report_main(r: &LiftResult) -> String {
         pm(r.dp_over_p0, r.dp_over_p0_avg),
         pm(r.dt_over_t0, r.dt_over_t0_avg),
         r.p1_pa,
-        r.p0_basis,
+        if r.p0_basis.is_empty() {
+            "(no reference)"
+        } else {
+            &r.p0_basis
+        },
         o(r.p0_pa),
         o(r.p0_hydrostatic_pa),
         pm(r.eq33, r.eq33_avg),

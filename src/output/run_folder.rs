@@ -13,7 +13,7 @@ pub const MARKERS: [&str; 3] = ["summary.json", "thermo.csv", "checkpoint.bin"];
 
 /// Every file `run`, `lift`, `plot` and a sweep task (`done.json`) write into a run folder, by exact name (a sweep
 /// folder's own files, `sweep.csv`, `lift_*.json` and Figs. 6-13, are not a run's).
-pub const OUTPUTS: [&str; 20] = [
+pub const OUTPUTS: [&str; 24] = [
     "scene.ron",
     "checkpoint.bin",
     "summary.json",
@@ -34,6 +34,10 @@ pub const OUTPUTS: [&str; 20] = [
     "fig5b_solid_fraction.svg",
     "fig5c_temperature.svg",
     "fig5d_velocity.svg",
+    "fig3a_syy_vs_w.svg",
+    "fig3b_temperature_vs_w.svg",
+    "steady.csv",
+    "fig_steady_ux.svg",
 ];
 
 /// Whether `name` is a file granlift writes by pattern: the Fig. 11 histograms

@@ -4,8 +4,8 @@
 use crate::sim::Sim;
 use crate::systems::{contact, fused_end, gravity, integrate, tether};
 
-/// Where a step stands between fused passes; private to the schedule, so nothing outside it
-/// can read or set a half-done step.
+/// Where a step stands between fused passes. Its fields are private to the schedule: outside
+/// it a phase can only be asked whether the state is synchronous.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct Phase {
     /// The next step's opening kick, drift and gravity are done (a fused step ended); the

@@ -12,6 +12,8 @@ use glam::DVec3;
 pub fn apply(st: &mut State, model: &Model, g: DVec3) {
     let mass = &model.sp_mass;
     let n = st.n();
+    // the raw slices below cover 0..n of each array
+    assert!(st.f.len() == n && st.t.len() == n && st.species.len() == n);
     let species = &st.species;
     let (fp, tp) = (SharedMut::new(&mut st.f), SharedMut::new(&mut st.t));
     team::run_if(crate::systems::parallel_pass(n), &|tid, m| {

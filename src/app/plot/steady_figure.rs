@@ -1,6 +1,8 @@
 //! The development of a run's flow, from `steady.csv` (`granlift steady RUN`) and
 //! `thermo.csv`: mean u_x against time, the thermo samples as a line and the window means with
-//! their SEs as points, the steady-from time named in the legend.
+//! their SEs as points; the legend names the first window from which u_x alone has no
+//! resolved drift (the verdict of `granlift steady`, in the CSV header, also needs the
+//! kinetic energy flat).
 
 use super::*;
 use crate::output::reader::Table;
@@ -44,7 +46,7 @@ pub(super) fn plot_steady(dir: &Path, files: &mut Vec<String>) -> Result<(), Str
     series.push(Series::Points {
         label: match first {
             Some(k) => format!(
-                "window means ± SE; drift from {:.1} s on {:+.3} ± {:.3} %/s",
+                "window means ± SE; u_x drift from {:.1} s on {:+.3} ± {:.3} %/s",
                 t0[k],
                 100.0 * b[k],
                 100.0 * be[k]

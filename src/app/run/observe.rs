@@ -105,19 +105,10 @@ impl Runner<'_> {
                 Needs::STATE_AND_CONTACTS,
             ));
         }
-        let probes: Vec<Cadence> = [
-            self.pcfg.cg.map(|c| (c.0, c.1)),
-            self.pcfg.point,
-            self.pcfg.wstudy,
-        ]
-        .into_iter()
-        .flatten()
-        .map(|(every, from)| Cadence::Every { every, from })
-        .collect();
-        if !probes.is_empty() {
+        if let Some(c) = self.pcfg.cadence() {
             v.push(Declared::new(
                 Observer::Probes,
-                Cadence::Any(probes),
+                c,
                 Needs::STATE_AND_CONTACTS,
             ));
         }
@@ -131,10 +122,7 @@ impl Runner<'_> {
         if let Some(r) = stop {
             v.push(Declared::new(
                 Observer::AdaptiveStop,
-                Cadence::Every {
-                    every: r.check_every,
-                    from: 1,
-                },
+                r.cadence(),
                 Needs::STATE,
             ));
         }
@@ -154,6 +142,8 @@ impl Runner<'_> {
     /// Run the observers of `plan` that record (the step loop runs the watchdog, the
     /// adaptive stop, the checkpoint and the end itself, since they may end the run).
     pub(super) fn observe(&mut self, plan: &StepPlan) -> Result<(), RunError> {
+        // the plan's promise: an unfused step leaves a synchronous state for its observers
+        assert!(plan.fused || self.sim.phase.synchronous());
         if plan.diagnostics {
             let (ov, _) = self.sim.forces.max_overlap();
             self.obs.max_overlap = self.obs.max_overlap.max(ov);
