@@ -1,5 +1,5 @@
 //! The committed developed flow (`docs/results/states/chute25_dev_th25_s1/`): it decompresses
-//! to the recorded checksum, granlift reads it as a chute25 state at t = 23.71 s (its own
+//! to the recorded checksum, granlift reads it as a chute25 state at t = 70 s (its own
 //! SHA-256 is checked on reading), it is the state the campaign sweeps look for (same cache
 //! name, counted as finished), and a run started from it continues the flow. Needs `xz`
 //! (xz-utils, installed by .ci/run).
@@ -52,7 +52,7 @@ fn the_committed_flow_is_intact_and_is_the_campaigns_starting_state() {
     let (scene, _, _) = granlift::scene::load(&root().join("scenes/chute25.ron")).unwrap();
     let ck = granlift::output::checkpoint::read_for(&dir.join("checkpoint.bin"), &scene)
         .expect("granlift reads it (its checksum included)");
-    assert_eq!(ck.meta.step, 2_371_005, "23.71005 s at dt = 1e-5 s");
+    assert_eq!(ck.meta.step, 7_000_000, "70 s at dt = 1e-5 s");
     assert_eq!(ck.state.n(), 16_000);
     // every campaign sweep (and fig7_short) develops into this very cache entry, and counts
     // the committed one as finished
@@ -75,7 +75,7 @@ fn the_committed_flow_is_intact_and_is_the_campaigns_starting_state() {
         let flow = &plan.flows[0];
         assert_eq!(
             flow.dir.file_name().unwrap(),
-            "dev_d700c7ac4cc425e5",
+            "dev_afe77d330680cb7b",
             "{sweep}: docs/results/states/restore.sh and the README name this folder"
         );
         assert_eq!(finished(&dir, &flow.scene), Ok(true), "{sweep}");
@@ -87,16 +87,16 @@ fn the_committed_flow_is_intact_and_is_the_campaigns_starting_state() {
 fn a_run_continues_from_the_committed_flow() {
     let dir = restored("run");
     let out = dir.join("run");
-    // 20 steps of the flow: the chute25 scene from the state, its outputs from t = 23.71 s
+    // 20 steps of the flow: the chute25 scene from the state, its outputs from t = 70 s
     let o = Command::new(env!("CARGO_BIN_EXE_granlift"))
         .current_dir(root())
         .args(["run", "scenes/chute25.ron", "--from"])
         .arg(&dir)
         .args([
             "--set",
-            "time.duration=23.7102",
+            "time.duration=70.0002",
             "--set",
-            "output.profiles.start=23.71",
+            "output.profiles.start=70.0",
             "--set",
             "probes=Probes()",
             "--quiet",
@@ -110,7 +110,7 @@ fn a_run_continues_from_the_committed_flow() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let s: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
-    assert_eq!(s["steps"], 2_371_020);
+    assert_eq!(s["steps"], 7_000_020);
     // still the developed flow: the bed moves at about 3 m/s down the chute
     let ux = s["mean_ux_m_s"].as_f64().unwrap();
     assert!((2.5..3.5).contains(&ux), "mean u_x {ux} m/s");

@@ -1,7 +1,7 @@
 #!/bin/sh
-# Put the committed developed chute25 flow (θ = 25°, seed 1, 23.71 s from the packing) into a
-# sweep cache, so that a sweep with `develop: 23.71005` on scenes/chute25.ron (fig7_short and
-# the campaign25 sweeps) starts from it instead of redeveloping (about 0.9 core-hours).
+# Put the committed developed chute25 flow (θ = 25°, seed 1, 70 s from the packing) into a
+# sweep cache, so that a sweep with `develop: 70.0` on scenes/chute25.ron (fig7_short and
+# the campaign25 sweeps) starts from it instead of redeveloping (about 2.6 core-hours).
 #
 #   sh docs/results/states/restore.sh CACHE     e.g. runs/campaign25/cache
 #
@@ -12,7 +12,7 @@ set -eu
 CACHE=${1:?usage: restore.sh CACHE}
 HERE=$(cd "$(dirname "$0")" && pwd)
 SRC="$HERE/chute25_dev_th25_s1"
-DST="$CACHE/dev_d700c7ac4cc425e5"
+DST="$CACHE/dev_afe77d330680cb7b"
 if [ -f "$DST/checkpoint.bin" ]; then
     echo "$DST already holds a checkpoint; not replaced" >&2
     exit 1
