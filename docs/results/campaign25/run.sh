@@ -2,8 +2,10 @@
 # The θ = 25° campaign of issue 27 (docs/validation.md): four sweeps from one developed
 # chute25 flow, in two lanes of one core each, each sweep resumable (run this script again
 # after an interruption: finished cases are skipped, interrupted ones resume from their
-# checkpoints). Results (small text files only) are copied to docs/results/campaign25/<sweep>/
-# as each sweep finishes; the run folders and checkpoints stay in WORK.
+# checkpoints). Results (small text files only) are copied to docs/results/campaign25/<sweep>_dev70/
+# as each sweep finishes (the runs from the 70 s flow; the folders without the suffix hold the
+# 2026-12-22 runs from the 23.71 s flow and are never overwritten); the run folders and
+# checkpoints stay in WORK.
 #
 #   sh docs/results/campaign25/run.sh BIN WORK
 #
@@ -19,7 +21,7 @@ mkdir -p "$WORK"
 # copy a finished sweep's results into the repository
 collect() {
     s=$1
-    dst="$HERE/$s"
+    dst="$HERE/${s}_dev70"
     mkdir -p "$dst"
     for f in "$WORK/$s"/sweep.csv "$WORK/$s"/sweep_seeds.csv "$WORK/$s"/lift_*.json "$WORK/$s"/*.svg "$WORK/$s"/missing.txt; do
         [ -f "$f" ] && cp "$f" "$dst/"
