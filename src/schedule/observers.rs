@@ -178,11 +178,6 @@ impl ObserverSchedule {
         ObserverSchedule { list }
     }
 
-    /// The declarations.
-    pub fn declared(&self) -> &[Declared] {
-        &self.list
-    }
-
     /// The plan of the end of step `step`; `requested`: an on-request observer (the
     /// checkpoint) is wanted there.
     pub fn plan(&self, step: u64, requested: bool) -> StepPlan {
