@@ -205,6 +205,61 @@ fn quick_sweep_table_snapshot() {
     insta::with_settings!({snapshot_path => "../snapshots", prepend_module_to_snapshot => false}, {
         insta::assert_snapshot!("quick_sweep_table", rows);
     });
+    // the model inputs carry SEs (the reference run's block series) and the models theirs by
+    // propagation: Jing and Archimedes are linear in φ, so their SEs are φ's scaled
+    for l in text.lines().filter(|l| !l.starts_with('#')).skip(1) {
+        let v: Vec<&str> = l.split(',').collect();
+        let f = |n: &str| v[col(n)].parse::<f64>().unwrap_or(f64::NAN);
+        for n in ["phi_se", "i_theta_se", "mu_bulk_se", "p0_hydrostatic_pa_se"] {
+            assert!(f(n) > 0.0 && f(n).is_finite(), "{n} = {}", v[col(n)]);
+        }
+        assert!(f("phi_avg_s") > 0.9, "phi_avg_s {}", f("phi_avg_s"));
+        let rel = |a: f64, b: f64| (a - b).abs() <= 1e-5 * b.abs();
+        assert!(rel(f("jing_se"), f("jing") / f("phi") * f("phi_se")));
+        assert!(rel(
+            f("archimedes_se"),
+            f("archimedes") / f("phi") * f("phi_se")
+        ));
+        // P0 hydrostatic = ρ_p φ g_y (h_c − y0): within the same-run bound of its inputs
+        assert!(f("p0_hydrostatic_pa_se") >= f("p0_hydrostatic_pa") * f("phi_se") / f("phi"));
+    }
+    // the run's φ_I series ends at the final state, whose φ_I `lift` also computes (the
+    // quick windows hold fewer than 32 samples, so the table's φ_I is the final state's)
+    for e in std::fs::read_dir(d.join("out")).unwrap() {
+        let p = e.unwrap().path();
+        if !p
+            .file_name()
+            .unwrap()
+            .to_string_lossy()
+            .starts_with("case_")
+        {
+            continue;
+        }
+        let series = std::fs::read_to_string(p.join("phi_i.csv")).unwrap();
+        let last: f64 = series
+            .lines()
+            .last()
+            .unwrap()
+            .split(',')
+            .nth(1)
+            .unwrap()
+            .parse()
+            .unwrap();
+        let name = p
+            .file_name()
+            .unwrap()
+            .to_string_lossy()
+            .replacen("case_", "lift_", 1);
+        let v: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(d.join("out").join(format!("{name}.json"))).unwrap(),
+        )
+        .unwrap();
+        let final_state = v["phi_i"].as_f64().unwrap();
+        assert!(
+            (last - final_state).abs() < 1e-8,
+            "{name}: {last} vs {final_state}"
+        );
+    }
     // ΔP/P0 and ΔT/T0 of the table are those of the chosen reading (P0, T0 centred on bed
     // particles), the same numbers `lift` reports under `delta_p`
     let mut cases = 0;

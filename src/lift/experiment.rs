@@ -16,9 +16,8 @@
 //!    Voronoi cell of the intruder in the final state.
 
 use super::models::*;
-use super::propagate::through_series;
+use super::propagate::{same_run_bound, through_series};
 use super::stats::{Average, average, mser};
-use super::voronoi::{Bounds, Site, radical_cell_volume};
 use crate::output::reader::{Table, f64_field, read_json};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -110,6 +109,23 @@ pub struct LiftResult {
     pub eq33_avg: Option<Average>,
     pub f_bn_avg: Option<Average>,
     pub neutral_avg: Option<Average>,
+    /// The reference run's bulk figures with their block SEs (its summary.json `bulk_se`,
+    /// `app/run/bulk_blocks.rs`; the mean is the whole average's value, as in `phi`, …):
+    /// φ, h_c [m], I_θ, μ at y0. `None` for a reference run without block series.
+    pub phi_avg: Option<Average>,
+    /// φ_I over the averaging window from the run's `phi_i.csv` (then also `phi_i`).
+    pub phi_i_avg: Option<Average>,
+    pub h_c_avg: Option<Average>,
+    pub i_theta_avg: Option<Average>,
+    pub mu_avg: Option<Average>,
+    /// P0 hydrostatic, ρ_p φ g_y (h_c − y0) [Pa], and the models by propagation: φ, h_c,
+    /// I_θ, μ of the reference run with the same-run bound
+    /// (`propagate::same_run_bound`), φ_I of the intruder run in quadrature.
+    pub p0_hydrostatic_avg: Option<Average>,
+    pub jing_avg: Option<Average>,
+    pub archimedes_avg: Option<Average>,
+    pub vdv_b130_avg: Option<Average>,
+    pub vdv_b93_avg: Option<Average>,
 }
 
 /// A CSV with `#` comments: the column names and the rows (the strict reader of
@@ -166,24 +182,8 @@ pub fn intruder_phi_i(dir: &Path, scene: &crate::scene::Scene) -> Option<f64> {
     let st = &ck.state;
     let isp = model.intruder_species? as u8;
     let slot = st.species.iter().position(|&s| s == isp)?;
-    let mut sites: Vec<Site> = (0..st.n())
-        .map(|a| Site {
-            x: crate::state::wrap_point(st.kin[a].x, model.lx, model.lz),
-            r: st.radius[a],
-        })
-        .collect();
-    sites.extend((0..st.glued.len()).map(|g| Site {
-        x: st.glued.x[g],
-        r: st.glued.radius[g],
-    }));
-    let top = sites.iter().map(|s| s.x.y + s.r).fold(0.0, f64::max);
-    let b = Bounds {
-        lo: glam::DVec3::new(0.0, 0.0, 0.0),
-        hi: glam::DVec3::new(model.lx, top, model.lz),
-        periodic: [true, false, true],
-    };
-    let v = radical_cell_volume(slot, &sites, &b);
-    Some(volume(2.0 * st.radius[slot]) / v)
+    let (sites, b) = super::intruder_cell::sites(st, &model);
+    Some(super::intruder_cell::phi_i(&sites, &b, slot))
 }
 
 /// Evaluate an intruder run folder against an optional reference run folder.
@@ -300,6 +300,22 @@ pub fn evaluate(dir: &Path, reference: Option<&Path>, sigma: f64) -> Result<Lift
     crate::output::checkpoint::read_for(&dir.join("checkpoint.bin"), &scene)
         .map_err(|e| e.to_string())?;
     r.phi_i = intruder_phi_i(dir, &scene);
+    // φ_I over the window from the run's series (phi_i.csv), which replaces the final
+    // state's single value where the run wrote one
+    if let Some(tab) = Table::read_if_present(&dir.join("phi_i.csv"))? {
+        let (t, p) = (tab.column("t_s")?, tab.column("phi_i")?);
+        let k: Vec<usize> = (0..t.len())
+            .filter(|&k| t[k] >= t0 && t[k] <= t1 + 1e-12)
+            .collect();
+        let x: Vec<f64> = k.iter().map(|&k| p[k]).collect();
+        if x.len() >= 2 {
+            let dt = (t[k[k.len() - 1]] - t[k[0]]) / (x.len() - 1) as f64;
+            r.phi_i_avg = average(&x, dt);
+            if let Some(a) = r.phi_i_avg {
+                r.phi_i = Some(a.mean);
+            }
+        }
+    }
     let rho_ratio = rho_p / intr.density;
     let d = r.d_over_dp;
     if let Some(refdir) = reference {
@@ -313,6 +329,18 @@ pub fn evaluate(dir: &Path, reference: Option<&Path>, sigma: f64) -> Result<Lift
         if let (Some(phi), Some(h_c)) = (phi, h_c) {
             r.p0_hydrostatic_pa = Some(rho_p * phi * g_y * (h_c - intr.y0));
         }
+        // the bulk figures' block SEs; the value quoted is the whole average's
+        let bulk = |name: &str, value: Option<f64>| -> Result<Option<Average>, String> {
+            let Some(v) = s.get("bulk_se").and_then(|b| b.get(name)) else {
+                return Ok(None);
+            };
+            let a: Average = serde_json::from_value(v.clone())
+                .map_err(|e| format!("{}: bulk_se.{name}: {e}", sp.display()))?;
+            Ok(value.map(|mean| Average { mean, ..a }))
+        };
+        r.phi_avg = bulk("phi_bulk", phi)?;
+        r.h_c_avg = bulk("h_c_m", h_c)?;
+        r.i_theta_avg = bulk("I_theta", r.i_theta)?;
         // μ at y0 from the reference CG profile
         // (no mu_bulk column: the reference run has no CG profiles)
         if let Some(prof) = Table::read_if_present(&refdir.join("profiles.csv"))?
@@ -323,6 +351,16 @@ pub fn evaluate(dir: &Path, reference: Option<&Path>, sigma: f64) -> Result<Lift
                 r.mu_bulk = Some(mu[k]);
             }
         }
+        r.mu_avg = bulk("mu_at_y0", r.mu_bulk)?;
+        let y0 = intr.y0;
+        r.p0_hydrostatic_avg = match (r.phi_avg, r.h_c_avg) {
+            (Some(p), Some(h)) => Some(same_run_bound(
+                &|v| rho_p * v[0] * g_y * (v[1] - y0),
+                &[p, h],
+                &[],
+            )),
+            _ => None,
+        };
         // the reference probe over its whole window
         if let Some((ps, tts, dt)) =
             probe_series(refdir, intr.diameter, f64::NEG_INFINITY, f64::INFINITY)?
@@ -402,6 +440,10 @@ pub fn evaluate(dir: &Path, reference: Option<&Path>, sigma: f64) -> Result<Lift
                 r.f_bn_over_weight = Some(f_bn(x, rho_p, phi, g_y, volume(intr.diameter)) / weight);
             }
         }
+        if let Some(pa) = r.phi_avg {
+            r.jing_avg = Some(same_run_bound(&|v| jing(d, v[0], rho_ratio), &[pa], &[]));
+            r.archimedes_avg = Some(same_run_bound(&|v| archimedes(v[0], rho_ratio), &[pa], &[]));
+        }
         if let Some(phi) = phi {
             r.jing = Some(jing(d, phi, rho_ratio));
             r.archimedes = Some(archimedes(phi, rho_ratio));
@@ -434,6 +476,23 @@ pub fn evaluate(dir: &Path, reference: Option<&Path>, sigma: f64) -> Result<Lift
                         ..VdvSaffman::REFIT
                     },
                 ));
+                // by propagation: φ, I_θ, μ of the reference run bounded together, φ_I of
+                // this run in quadrature (μ = tan θ where the reference has no CG profile
+                // counts as exact)
+                if let (Some(pa), Some(ia), Some(fa)) = (r.phi_avg, r.i_theta_avg, r.phi_i_avg) {
+                    let ma = r.mu_avg.unwrap_or(Average::exact(mu));
+                    for (b0, out) in [
+                        (VdvSaffman::VDV, &mut r.vdv_b130_avg),
+                        (VdvSaffman::REFIT, &mut r.vdv_b93_avg),
+                    ] {
+                        let sf = VdvSaffman { sigma, ..b0 };
+                        *out = Some(same_run_bound(
+                            &|v| van_der_vaart(d, v[0], v[3], v[1], v[2], rho_ratio, &sf),
+                            &[pa, ia, ma],
+                            &[fa],
+                        ));
+                    }
+                }
             }
         }
     }

@@ -4,6 +4,7 @@
 
 pub mod delta_p;
 pub mod experiment;
+pub mod intruder_cell;
 pub mod models;
 pub mod propagate;
 pub mod seeds;

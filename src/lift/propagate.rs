@@ -9,6 +9,11 @@
 //!   z_k = Σ g_i x_{i,k}, whose mean has the SE of [`crate::lift::stats::average`] with its
 //!   own correlation time: this carries the cross-correlation exactly to first order.
 //!   [`through_series`] does that and adds the independent arguments in quadrature.
+//! - Arguments from the same run whose joint series is not kept (φ, h_c, I_θ and μ of the
+//!   reference run come from different accumulators, blocked at different times): their
+//!   covariances are unknown, so [`same_run_bound`] adds their terms linearly,
+//!   |Σ g_i δ_i| ≤ Σ |g_i| SE_i (Cauchy–Schwarz: the largest SE any correlation allows), and
+//!   independent arguments (another run's) in quadrature with that sum.
 
 use super::stats::{Average, average};
 
@@ -34,6 +39,22 @@ pub fn independent(f: &dyn Fn(&[f64]) -> f64, args: &[Average]) -> Average {
     let g = gradient(f, &x);
     let var: f64 = g.iter().zip(args).map(|(g, a)| (g * a.se).powi(2)).sum();
     combine_meta(f(&x), var.sqrt(), args)
+}
+
+/// f(x_1..x_k, y_1..y_m) where the x are averages of one run with unknown covariances and
+/// the y independent of them: SE² = (Σ_i |g_i| SE(x_i))² + Σ_j (g_j SE(y_j))².
+pub fn same_run_bound(f: &dyn Fn(&[f64]) -> f64, same: &[Average], others: &[Average]) -> Average {
+    let mut all = same.to_vec();
+    all.extend_from_slice(others);
+    let x: Vec<f64> = all.iter().map(|a| a.mean).collect();
+    let g = gradient(f, &x);
+    let lin: f64 = same.iter().zip(&g).map(|(a, g)| (g * a.se).abs()).sum();
+    let quad: f64 = others
+        .iter()
+        .zip(&g[same.len()..])
+        .map(|(a, g)| (g * a.se).powi(2))
+        .sum();
+    combine_meta(f(&x), (lin * lin + quad).sqrt(), &all)
 }
 
 /// The meta-data of a derived number: the least resolved argument's averaging time, τ and
@@ -120,6 +141,20 @@ mod tests {
             &[avg(0.5, 0.01), Average::exact(2.0)],
         );
         assert!((e.se - 0.5f64.exp() * 0.01).abs() < 1e-10);
+    }
+
+    #[test]
+    fn the_same_run_bound_is_the_worst_correlation() {
+        // f = x − y with x, y of one run, SEs 0.03 and 0.04: the bound 0.07 is the SE at
+        // correlation −1 (the largest); with an independent z (SE 0.02) added, sqrt(0.07² + 0.02²)
+        let (x, y, z) = (avg(2.0, 0.03), avg(1.0, 0.04), avg(5.0, 0.02));
+        let b = same_run_bound(&|v: &[f64]| v[0] - v[1], &[x, y], &[]);
+        assert!((b.mean - 1.0).abs() < 1e-12 && (b.se - 0.07).abs() < 1e-9);
+        let c = same_run_bound(&|v: &[f64]| v[0] - v[1] + v[2], &[x, y], &[z]);
+        assert!((c.se - (0.07f64.powi(2) + 0.02f64.powi(2)).sqrt()).abs() < 1e-9);
+        // the bound is reached: at correlation −1, δx = 0.03 e, δy = −0.04 e for one unit e
+        let worst = ((0.03f64 * 1.0) - (-0.04 * 1.0)).abs();
+        assert!((b.se - worst).abs() < 1e-9);
     }
 
     #[test]

@@ -142,6 +142,45 @@ fn box_faces(lo: DVec3, hi: DVec3) -> Vec<Face> {
 
 /// Volume of the radical Voronoi cell of `sites[i]` [m³].
 pub fn radical_cell_volume(i: usize, sites: &[Site], b: &Bounds) -> f64 {
+    let r_max = sites.iter().map(|s| s.r).fold(0.0, f64::max);
+    cell(i, sites, b, r_max).0
+}
+
+/// [`radical_cell_volume`] from the sites within `cutoff` of `sites[i]` (minimum image)
+/// only, which is exact when the cell's farthest vertex ρ has ρ + sqrt(ρ² + r_max²) <
+/// `cutoff` (r_max over all sites: the stopping rule above, so no site beyond the cutoff
+/// can cut the cell); otherwise it falls back to every site.
+pub fn radical_cell_volume_near(i: usize, sites: &[Site], b: &Bounds, cutoff: f64) -> f64 {
+    let r_max = sites.iter().map(|s| s.r).fold(0.0, f64::max);
+    let len = b.hi - b.lo;
+    let ci = sites[i].x;
+    let near = |s: &Site| {
+        let mut d = s.x - ci;
+        for k in 0..3 {
+            if b.periodic[k] {
+                d[k] -= len[k] * (d[k] / len[k]).round();
+            }
+        }
+        d.length() < cutoff
+    };
+    let mut local: Vec<Site> = vec![sites[i]];
+    local.extend(
+        sites
+            .iter()
+            .enumerate()
+            .filter(|&(j, s)| j != i && near(s))
+            .map(|(_, s)| *s),
+    );
+    let (v, rho) = cell(0, &local, b, r_max);
+    if rho + (rho * rho + r_max * r_max).sqrt() < cutoff {
+        v
+    } else {
+        cell(i, sites, b, r_max).0
+    }
+}
+
+/// The radical cell's volume [m³] and the distance of its farthest vertex from the site [m].
+fn cell(i: usize, sites: &[Site], b: &Bounds, r_max: f64) -> (f64, f64) {
     let ci = sites[i].x;
     let ri = sites[i].r;
     let len = b.hi - b.lo;
@@ -193,7 +232,6 @@ pub fn radical_cell_volume(i: usize, sites: &[Site], b: &Bounds) -> f64 {
         }
     }
     nb.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let r_max = sites.iter().map(|s| s.r).fold(0.0, f64::max);
     let mut rho = faces
         .iter()
         .flatten()
@@ -218,7 +256,7 @@ pub fn radical_cell_volume(i: usize, sites: &[Site], b: &Bounds) -> f64 {
             .map(|p| p.length())
             .fold(0.0, f64::max);
     }
-    volume(&faces)
+    (volume(&faces), rho)
 }
 
 #[cfg(test)]
@@ -264,5 +302,39 @@ mod tests {
         ];
         let v = radical_cell_volume(0, &s, &b);
         assert!((v - (0.5 + 2.0 * 0.03)).abs() < 1e-12, "{v}");
+    }
+
+    #[test]
+    fn the_local_cell_is_the_full_cell() {
+        // a jittered 6 × 6 × 6 lattice (spacing 1, radii 0.3–0.45) periodic in x, z: the cell
+        // from the sites within the cutoff equals the cell from all sites, and a cutoff too
+        // small to prove it falls back to all sites
+        let b = Bounds {
+            lo: DVec3::ZERO,
+            hi: DVec3::splat(6.0),
+            periodic: [true, false, true],
+        };
+        let mut r: u64 = 7;
+        let mut u = move || {
+            r = r
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (r >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let sites: Vec<Site> = (0..216)
+            .map(|k| Site {
+                x: DVec3::new((k % 6) as f64, ((k / 6) % 6) as f64, (k / 36) as f64)
+                    + DVec3::splat(0.5)
+                    + 0.2 * DVec3::new(u() - 0.5, u() - 0.5, u() - 0.5),
+                r: 0.3 + 0.15 * u(),
+            })
+            .collect();
+        for i in [0, 43, 100, 215] {
+            let full = radical_cell_volume(i, &sites, &b);
+            let near = radical_cell_volume_near(i, &sites, &b, 3.0);
+            let tiny = radical_cell_volume_near(i, &sites, &b, 0.5);
+            assert!((near - full).abs() < 1e-12 * full, "{i}: {near} {full}");
+            assert!((tiny - full).abs() < 1e-12 * full);
+        }
     }
 }

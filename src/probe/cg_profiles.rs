@@ -83,6 +83,25 @@ impl CgSums {
     }
 }
 
+impl CgSums {
+    /// The sums added since `mark`.
+    pub fn since(&self, mark: &CgSums) -> CgSums {
+        let mut d = self.clone();
+        for i in 0..3 {
+            for j in 0..3 {
+                d.stress[i][j] -= mark.stress[i][j];
+                d.contact[i][j] -= mark.contact[i][j];
+            }
+            d.u[i] -= mark.u[i];
+        }
+        d.temperature -= mark.temperature;
+        d.phi -= mark.phi;
+        d.occupied -= mark.occupied;
+        d.count -= mark.count;
+        d
+    }
+}
+
 /// Centres of an n × n grid in the x–z plane at height y.
 pub fn plane_grid(n: usize, lx: f64, lz: f64, y: f64) -> impl Iterator<Item = DVec3> {
     (0..n * n).map(move |k| {
@@ -184,6 +203,39 @@ impl CgProfiles {
         }
         rows
     }
+}
+
+impl crate::probe::block_series::Accumulated for CgProfiles {
+    fn samples(&self) -> u64 {
+        self.samples
+    }
+    fn t_last(&self) -> f64 {
+        self.t_last
+    }
+    fn since(&self, mark: &Self) -> Self {
+        CgProfiles {
+            sums: self
+                .sums
+                .iter()
+                .zip(&mark.sums)
+                .map(|(a, b)| a.since(b))
+                .collect(),
+            samples: self.samples - mark.samples,
+            t_first: mark.t_last,
+            ..self.clone()
+        }
+    }
+}
+
+/// A row quantity at height `y`, linear between the two rows around it (the first row's
+/// below the lowest; `None` above the highest).
+pub fn interpolate(rows: &[CgRow], y: f64, f: impl Fn(&CgRow) -> f64) -> Option<f64> {
+    let k = rows.iter().position(|r| r.y >= y)?;
+    if k == 0 {
+        return Some(f(&rows[0]));
+    }
+    let (a, c) = (&rows[k - 1], &rows[k]);
+    Some(f(a) + (y - a.y) / (c.y - a.y) * (f(c) - f(a)))
 }
 
 /// The Bagnold profile of a flowing layer: plate at `floor`, surface `h_c` [m], bulk `phi`,

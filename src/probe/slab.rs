@@ -131,6 +131,27 @@ impl SlabAccumulator {
     }
 }
 
+impl crate::probe::block_series::Accumulated for SlabAccumulator {
+    fn samples(&self) -> u64 {
+        self.samples
+    }
+    fn t_last(&self) -> f64 {
+        self.t_last
+    }
+    fn since(&self, mark: &Self) -> Self {
+        let minus = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x - y).collect();
+        SlabAccumulator {
+            vol: minus(&self.vol, &mark.vol),
+            mass: minus(&self.mass, &mark.mass),
+            vol_ux: minus(&self.vol_ux, &mark.vol_ux),
+            gy_sum: self.gy_sum - mark.gy_sum,
+            samples: self.samples - mark.samples,
+            t_first: mark.t_last,
+            ..self.clone()
+        }
+    }
+}
+
 /// Surface height and bulk solid fraction of a profile.
 ///
 /// φ_ref is the median φ of the bins with φ > 0.3 (the dense part). The surface h_c is the

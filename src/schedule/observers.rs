@@ -30,6 +30,8 @@ pub enum Observer {
     ContactFrames,
     /// The coarse-graining probes (CG profiles, point probe, w study).
     Probes,
+    /// The intruders' radical Voronoi solid fraction φ_I (`phi_i.csv`).
+    IntruderCell,
     /// The settled height and bulk fraction, once, at the end of settling.
     Settled,
     /// The adaptive stop (`time.until_se`): checked at fixed step multiples only.
@@ -151,6 +153,7 @@ const ALL: [Observer; COUNT] = [
     Observer::Frames,
     Observer::ContactFrames,
     Observer::Probes,
+    Observer::IntruderCell,
     Observer::Settled,
     Observer::AdaptiveStop,
     Observer::Checkpoint,

@@ -62,6 +62,23 @@ impl Runner<'_> {
             .probes
             .write(&self.opts.out, &self.scene, bin)
             .map_err(io("writing probe files"))?;
+        if !self.obs.phi_i.is_empty() {
+            let mut s = format!(
+                "# granlift {} phi_i.csv of scene {}: the intruders' solid fraction phi_I = V_I / (radical Voronoi cell volume), van der Vaart Eq. (6), at every 4th point-probe sample\n# {}\n",
+                env!("CARGO_PKG_VERSION"),
+                self.scene.name,
+                crate::output::provenance::Provenance::current().header_line()
+            );
+            s += &format!(
+                "# columns: t_s [s]; phi_i: the mean over the {} intruder(s)\nt_s,phi_i\n",
+                self.sim.tethers.len()
+            );
+            for [t, p] in &self.obs.phi_i {
+                s += &format!("{t:.10e},{p:.8e}\n");
+            }
+            write_atomic(&self.opts.out.join("phi_i.csv"), s.as_bytes())
+                .map_err(io("writing phi_i.csv"))?;
+        }
         Ok(())
     }
 }

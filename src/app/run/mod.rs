@@ -13,6 +13,7 @@
 //! - the output streams, one file per format with its header writer: `streams.rs` (the set
 //!   and the common header), `thermo.rs`, `tether.rs`, `dump.rs`, `contacts.rs`, `profiles.rs`.
 
+mod bulk_blocks;
 mod checkpoint;
 mod contacts;
 mod dump;

@@ -35,6 +35,12 @@ pub struct Observers {
     pub probes: crate::app::probes::ProbeSet,
     /// Steps at which VTK frames were written.
     pub frame_steps: Vec<u64>,
+    /// The block series of the bulk figures, for their SEs (absent in older checkpoints).
+    #[serde(default)]
+    pub blocks: super::bulk_blocks::BulkBlocks,
+    /// (t [s], φ_I averaged over the intruders) per sample of `phi_i.csv`.
+    #[serde(default)]
+    pub phi_i: Vec<[f64; 2]>,
 }
 
 impl Runner<'_> {
@@ -112,6 +118,18 @@ impl Runner<'_> {
                 Needs::STATE_AND_CONTACTS,
             ));
         }
+        // φ_I of the intruders at every 4th point-probe sample (a Voronoi cell costs about as
+        // much as a probe sample; φ_I changes on the probe's time scale or slower)
+        if let (Some((every, from)), false) = (self.pcfg.point, self.sim.tethers.is_empty()) {
+            v.push(Declared::new(
+                Observer::IntruderCell,
+                Cadence::Every {
+                    every: 4 * every,
+                    from,
+                },
+                Needs::STATE,
+            ));
+        }
         if model.settle_steps > 0 {
             v.push(Declared::new(
                 Observer::Settled,
@@ -157,6 +175,7 @@ impl Runner<'_> {
                 Observer::Frames => self.frames()?,
                 Observer::ContactFrames => self.contact_frame()?,
                 Observer::Probes => self.probes(),
+                Observer::IntruderCell => self.intruder_cell(),
                 Observer::Settled => self.settled(),
                 Observer::Watchdog
                 | Observer::AdaptiveStop
@@ -216,6 +235,7 @@ impl Runner<'_> {
         if let Some(s) = self.obs.slab.as_mut() {
             s.sample(&self.sim.state, &self.sim.model, t, gy);
         }
+        self.slab_block();
     }
 
     fn frames(&mut self) -> Result<(), RunError> {
@@ -255,6 +275,24 @@ impl Runner<'_> {
         self.obs
             .probes
             .observe(&self.pcfg, &self.scene, &self.sim, self.obs.slab.as_ref());
+        self.cg_block();
+        self.sim.timers.add("probes", t0.elapsed());
+    }
+
+    fn intruder_cell(&mut self) {
+        let t0 = Instant::now();
+        let sim = &self.sim;
+        let (sites, b) = crate::lift::intruder_cell::sites(&sim.state, &sim.model);
+        let each: Vec<f64> = sim
+            .tethers
+            .iter()
+            .map(|t| {
+                let slot = sim.state.slot_of_id[t.id as usize] as usize;
+                crate::lift::intruder_cell::phi_i(&sites, &b, slot)
+            })
+            .collect();
+        let mean = each.iter().sum::<f64>() / each.len() as f64;
+        self.obs.phi_i.push([sim.time(), mean]);
         self.sim.timers.add("probes", t0.elapsed());
     }
 

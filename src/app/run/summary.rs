@@ -8,7 +8,7 @@
 use super::{Runner, base_floor};
 use crate::output::provenance::Provenance;
 use crate::output::summary::{Summary, TetherSummary};
-use crate::probe::cg_profiles::Bagnold;
+use crate::probe::cg_profiles::interpolate;
 use crate::probe::slab::surface_and_bulk;
 use std::collections::BTreeMap;
 
@@ -90,37 +90,15 @@ impl Runner<'_> {
         let (d_p, rho) = (sim.model.d_ref, sim.model.rho_ref);
         let gy = sim.model.gravity.y.abs();
         let floor = base_floor(&self.scene, sim);
-        let y0 = self
-            .scene
-            .intruder
-            .as_ref()
-            .map(|i| i.y0)
-            .or(self.scene.probes.point.as_ref().and_then(|p| p.y))
-            .unwrap_or(0.1);
+        let y0 = self.probe_height();
         if let (Some(cg), Some((h_c, phi))) = (&self.obs.probes.cg, hb) {
             let rows = cg.rows(d_p, rho);
-            let b = Bagnold {
-                floor,
-                h_c,
-                phi,
-                gy,
-                d_p,
-                rho_p: rho,
-            };
+            let b = self.bagnold(h_c, phi);
             if let Some((i, rms)) = b.fit(&rows) {
                 m.insert("I_theta".into(), json!(i));
                 m.insert("bagnold_fit_rms_m_s".into(), json!(rms));
             }
-            let interp =
-                |y: f64, f: &dyn Fn(&crate::probe::cg_profiles::CgRow) -> f64| -> Option<f64> {
-                    let k = rows.iter().position(|r| r.y >= y)?;
-                    if k == 0 {
-                        return Some(f(&rows[0]));
-                    }
-                    let (a, c) = (&rows[k - 1], &rows[k]);
-                    Some(f(a) + (y - a.y) / (c.y - a.y) * (f(c) - f(a)))
-                };
-            if let Some(p) = interp(y0, &|r| r.p) {
+            if let Some(p) = interpolate(&rows, y0, |r| r.p) {
                 m.insert("P_at_y0_pa".into(), json!(p));
             }
             m.insert(
@@ -133,12 +111,17 @@ impl Runner<'_> {
                 if floor + nd * d_p > h_c - 2.0 * d_p {
                     continue;
                 }
-                if let Some(g) = interp(floor + nd * d_p, &|r| r.gamma_dot) {
+                if let Some(g) = interpolate(&rows, floor + nd * d_p, |r| r.gamma_dot) {
                     rates.insert(format!("{nd}_d_p"), json!(g));
                 }
             }
             m.insert("shear_rate_per_s".into(), serde_json::Value::Object(rates));
             m.insert("cg_w_m".into(), json!(cg.w));
+        }
+        let se = self.bulk_se();
+        if !se.is_empty() {
+            // the bulk figures' block averages (`bulk_blocks.rs`): value, SE, τ, T
+            m.insert("bulk_se".into(), serde_json::Value::Object(se));
         }
         if let Some(p) = &self.obs.probes.point {
             let chans: Vec<serde_json::Value> = p

@@ -18,7 +18,9 @@ dp_over_p0_se,dp_over_p0_avg_s,dp_over_p0_resolved,dt_over_t0_se,dt_over_t0_avg_
 eq32_33_se,eq32_33_avg_s,eq32_33_resolved,f_bn_over_weight_se,f_bn_over_weight_avg_s,f_bn_over_weight_resolved,\
 neutral_rho_i_over_rho_p_se,neutral_rho_i_over_rho_p_avg_s,\
 jing_se,vdv_b130_se,vdv_b93_se,archimedes_se,\
-intruders,min_gap_over_dp,gap_valid";
+intruders,min_gap_over_dp,gap_valid,\
+phi_se,phi_avg_s,phi_tau_s,phi_i_se,phi_i_avg_s,phi_i_tau_s,i_theta_se,i_theta_avg_s,i_theta_tau_s,mu_bulk_se,mu_bulk_avg_s,mu_bulk_tau_s,\
+p0_hydrostatic_pa,p0_hydrostatic_pa_se";
 
 fn csv_row(r: &LiftResult) -> String {
     let o = |v: Option<f64>| v.map(|x| format!("{x:.6e}")).unwrap_or_default();
@@ -76,8 +78,12 @@ fn csv_row(r: &LiftResult) -> String {
         row += &d(a, true);
     }
     row += &d(r.neutral_avg, false);
-    // Jing, van der Vaart and Archimedes use φ, φ_I, I_θ, μ only, which carry no SE
-    row += ",,,,";
+    // Jing, van der Vaart and Archimedes by propagation from φ, φ_I, I_θ, μ
+    for a in [r.jing_avg, r.vdv_b130_avg, r.vdv_b93_avg, r.archimedes_avg] {
+        row += &a
+            .map(|a| format!(",{:.6e}", a.se))
+            .unwrap_or_else(|| ",".into());
+    }
     // the intruder lattice: its size, smallest surface gap over d_p, validity
     let n = r.lattice.map_or(1, |[nx, nz]| nx * nz);
     row += &format!(
@@ -86,6 +92,18 @@ fn csv_row(r: &LiftResult) -> String {
             .map(|g| format!("{g:.4}"))
             .unwrap_or_default(),
         r.gap_valid.map(|v| v.to_string()).unwrap_or_default()
+    );
+    // the model inputs' SEs, averaging times and τ (their values are the columns above)
+    for a in [r.phi_avg, r.phi_i_avg, r.i_theta_avg, r.mu_avg] {
+        row += &match a {
+            Some(a) => format!(",{:.6e},{:.4},{:.6e}", a.se, a.avg_s, a.tau_s),
+            None => ",,,".into(),
+        };
+    }
+    row += &format!(
+        ",{},{}",
+        o(r.p0_hydrostatic_pa),
+        o(r.p0_hydrostatic_avg.map(|a| a.se))
     );
     row
 }
@@ -175,7 +193,7 @@ pub fn write_table(
     );
     s += "# lift = F_lift/(m_I g_y) = 1 - <F_s,y>/(m_I g_y), lift_se its standard error s sqrt(2 tau/N) with tau the integrated autocorrelation time; spring_over_weight = -<F_s,y>/(m_I g_y) (paper's F_s, Fig. 6)\n";
     s += "# <x>_se: standard error; <x>_avg_s: averaging time [s] (derived numbers: of their least resolved input); <x>_tau_s: integrated autocorrelation time [s]; lift_t_over_tau = T/tau; <x>_resolved: T/tau >= 50 and the block-averaging cross-check agrees (docs/statistics.md)\n";
-    s += "# p1_pa, t1_j: the intruder run's probe P [Pa] and T [J] over the window; p0_pa, t0_j: the reference run's at the fixed point y0 (not what dp_over_p0 divides by); SEs of dp_over_p0, dt_over_t0, eq32_33, f_bn_over_weight, neutral_rho_i_over_rho_p by the delta method (P1, T1 through their joint series); jing_se, vdv_*_se, archimedes_se are empty (phi, phi_I, I_theta, mu carry no SE)\n";
+    s += "# p1_pa, t1_j: the intruder run's probe P [Pa] and T [J] over the window; p0_pa, t0_j: the reference run's at the fixed point y0 (not what dp_over_p0 divides by); SEs of dp_over_p0, dt_over_t0, eq32_33, f_bn_over_weight, neutral_rho_i_over_rho_p by the delta method (P1, T1 through their joint series); jing_se, vdv_*_se, archimedes_se by propagation from phi, i_theta, mu_bulk (the reference run's block series, bounded together as one run's) and phi_i (this run's phi_i.csv over the window, in quadrature); phi_i is the window mean where the run wrote phi_i.csv, else the final state's\n";
     s += "# dp_over_p0, dt_over_t0: intruder run minus reference run at the intruder position, over P0 and T0 of the reference run centred on bed particles (the chosen reading, docs/delta-p.md; lift_*.json p0_basis says which P0 a case used); eq32_33 = (2 - exp(-dT/T0 + dP/P0)) rho_p/rho_I\n";
     s += &format!(
         "# jing: Eq. (7) times phi; vdv_*: van der Vaart Eq. (5)-(6) with phi_I from the radical Voronoi cell, Saffman scale Sigma = {:.6} (S = Sigma rho_p g_y d_p^2)\n",
