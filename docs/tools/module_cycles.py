@@ -3,7 +3,8 @@
 
     python3 docs/tools/module_cycles.py [DEPTH]
 
-Every non-test `crate::a::b::...` reference of a file in src/ is an edge from the file's module
+Every non-test `crate::a::b::...` reference in the code of a file in src/ (comments and doc
+links are not dependencies and are skipped) is an edge from the file's module
 to the referenced module, both cut to DEPTH path components (default 2: `systems::contact`,
 `app::sweep`); edges within one module or to a parent or child are ignored. Prints each
 strongly connected component of more than one module: an import cycle to break. No output:
@@ -36,6 +37,9 @@ for root, _, files in os.walk("src"):
         path = os.path.join(root, f)
         a = key(module_of(path))
         text = open(path).read().split("#[cfg(test)]")[0]
+        # code only: drop // comments (doc comments included) and string literals
+        text = re.sub(r'"(?:[^"\\]|\\.)*"', '""', text)
+        text = "\n".join(line.split("//")[0] for line in text.splitlines())
         for ref in re.findall(r"crate::((?:[a-z_0-9]+::)*[a-z_0-9]+)", text):
             b = key(ref.split("::"))
             if a != b and not b.startswith(a + "::") and not a.startswith(b + "::"):

@@ -119,7 +119,7 @@ pub enum Command {
         plan: bool,
         /// SLURM: submit, status, and the entries of the batch scripts.
         #[command(flatten)]
-        slurm: crate::app::slurm::args::SlurmArgs,
+        slurm: crate::app::slurm_args::SlurmArgs,
         #[command(flatten)]
         args: SceneArgs,
     },

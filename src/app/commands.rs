@@ -5,37 +5,12 @@
 //! `main.rs` only prints it and exits.
 
 use crate::app::cli::Command;
+pub use crate::app::failure::Failure;
 use crate::app::{bench, check, export, import_lammps, plot, run, speed_error, sweep, tile};
 use crate::lift::experiment;
 use crate::output::{atomic, checkpoint};
 use crate::scene::{self, Scene};
 use std::path::{Path, PathBuf};
-
-/// Why a command failed: what to print on stderr (already printed when `None`) and the exit
-/// status.
-#[derive(Debug)]
-pub struct Failure {
-    pub code: u8,
-    pub message: Option<String>,
-}
-
-impl Failure {
-    /// A failed command (exit status 1): `error: {what}`.
-    fn error(what: impl std::fmt::Display) -> Failure {
-        Failure {
-            code: 1,
-            message: Some(format!("error: {what}")),
-        }
-    }
-
-    /// Bad input (exit status 2): `error: {what}`.
-    fn input(what: impl std::fmt::Display) -> Failure {
-        Failure {
-            code: 2,
-            ..Failure::error(what)
-        }
-    }
-}
 
 /// Carry out `command`.
 pub fn execute(command: Command) -> Result<(), Failure> {

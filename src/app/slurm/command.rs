@@ -1,11 +1,11 @@
 //! Carrying out the SLURM modes of `granlift sweep`: `--slurm` (submit), `--status`,
 //! `--run-task` (one task, what a batch task runs) and `--collect` (the collect job).
 
-use super::args::SlurmArgs;
 use super::ledger::Ledger;
 use super::requeue;
 use super::submit::{SubmitOptions, submit};
-use crate::app::commands::Failure;
+use crate::app::failure::Failure;
+use crate::app::slurm_args::SlurmArgs;
 use crate::app::sweep::Plan;
 use crate::app::sweep_task::{self, Outcome};
 use crate::output::atomic::write_atomic;
@@ -93,7 +93,8 @@ pub fn execute(
                     first_step,
                     step,
                     requeue::restart_count(),
-                    args.max_requeues.unwrap_or(super::site::MAX_REQUEUES),
+                    args.max_requeues
+                        .unwrap_or(crate::app::sweep::slurm_site::MAX_REQUEUES),
                 );
                 Err(Failure {
                     code,

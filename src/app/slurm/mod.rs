@@ -2,20 +2,18 @@
 //! results bit for bit as the local sweep (every batch task runs
 //! [`crate::app::sweep_task`], the local sweep's own execution path).
 //!
-//! One concept per file: the site options ([`site`]), which jobs to submit ([`jobs`]), their
+//! One concept per file: the site options (`crate::app::sweep::slurm_site`, part of the sweep file), its command-line flags (`crate::app::slurm_args`), which jobs to submit ([`jobs`]), their
 //! batch scripts ([`script`]), the record of accepted job ids ([`ledger`]), submitting them
 //! ([`submit`]), the queue as `squeue -r` shows it ([`queue`]), the per-task status from the
 //! done markers and the queue ([`status`]), and what a task does after a signal
 //! ([`requeue`]). The user's guide is `docs/cluster.md`.
 
-pub mod args;
 pub mod command;
 pub mod jobs;
 pub mod ledger;
 pub mod queue;
 pub mod requeue;
 pub mod script;
-pub mod site;
 pub mod status;
 pub mod submit;
 

@@ -6,7 +6,7 @@
 //! - SIGUSR1 is SLURM's early warning before the time limit (`--signal=B:USR1@S`, forwarded
 //!   by the batch script; `scancel --batch --signal=USR1` sends it on demand): the checkpoint
 //!   is written, and the task asks to be requeued ([`EXIT_REQUEUE`]) unless it has been
-//!   requeued [`crate::app::slurm::site::MAX_REQUEUES`] times already (`SLURM_RESTART_COUNT`)
+//!   requeued [`crate::app::sweep::slurm_site::MAX_REQUEUES`] times already (`SLURM_RESTART_COUNT`)
 //!   or this allocation made no progress (the checkpoint is at the step the allocation began
 //!   with: a time limit too short to reach the next step would requeue for ever).
 //! - SIGTERM is `scancel`, a node going down, or pre-emption (SLURM requeues a pre-empted job

@@ -10,7 +10,7 @@
 
 use super::jobs::{JobKind, JobSpec};
 use super::requeue::EXIT_REQUEUE;
-use super::site::Site;
+use crate::app::sweep::slurm_site::{self as site, Site};
 use std::path::{Path, PathBuf};
 
 /// What every script of a sweep shares.
@@ -50,8 +50,8 @@ pub fn time_limit(job: &JobSpec, site: &Site) -> String {
     if let Some(t) = &site.time {
         return t.clone();
     }
-    let lead = site.signal_lead_s.unwrap_or(super::site::SIGNAL_LEAD_S) as f64;
-    super::site::format_time((3.0 * job.estimate_s + lead + 300.0).ceil() as u64)
+    let lead = site.signal_lead_s.unwrap_or(site::SIGNAL_LEAD_S) as f64;
+    site::format_time((3.0 * job.estimate_s + lead + 300.0).ceil() as u64)
 }
 
 /// The memory of a job: `--mem`, or its estimate × 1.5 + 256 MB.
@@ -113,7 +113,7 @@ pub fn script(ctx: &Context, job: &JobSpec) -> String {
         s += "#SBATCH --cpus-per-task=1\n";
         s += "#SBATCH --time=00:30:00\n";
     } else {
-        let lead = site.signal_lead_s.unwrap_or(super::site::SIGNAL_LEAD_S);
+        let lead = site.signal_lead_s.unwrap_or(site::SIGNAL_LEAD_S);
         s += &format!("#SBATCH --cpus-per-task={}\n", ctx.threads);
         s += &format!(
             "# estimated {:.0} s per task (granlift check's throughput)\n#SBATCH --time={}\n",
@@ -160,7 +160,7 @@ pub fn script(ctx: &Context, job: &JobSpec) -> String {
     cmd += &format!(
         " --threads {} --max-requeues {}",
         ctx.threads,
-        site.max_requeues.unwrap_or(super::site::MAX_REQUEUES)
+        site.max_requeues.unwrap_or(site::MAX_REQUEUES)
     );
     if job.array {
         s += "\n# the sweep tasks of each array task ($SLURM_ARRAY_TASK_ID)\nTASKS=(";

@@ -5,8 +5,8 @@
 use super::jobs::{Dep, JobKind, plan_jobs};
 use super::ledger::{Entry, Ledger};
 use super::script::{self, Context};
-use super::site::Site;
 use crate::app::sweep::Plan;
+use crate::app::sweep::slurm_site::Site;
 use crate::app::sweep_task::is_done;
 use std::path::{Path, PathBuf};
 use std::process::Command;

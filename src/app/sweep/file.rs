@@ -4,7 +4,7 @@
 //! runs.
 
 use super::cases::CASE_TETHER_EVERY;
-use crate::app::sweep_check;
+use super::check as sweep_check;
 use crate::scene::schema::*;
 use crate::scene::{SceneError, load};
 use serde::{Deserialize, Serialize};
@@ -50,7 +50,7 @@ pub struct Sweep {
     pub vdv_sigma: Option<f64>,
     /// Site options of `--slurm` (partition, account, ...); the command line overrides them.
     #[serde(default)]
-    pub slurm: Option<crate::app::slurm::site::Site>,
+    pub slurm: Option<super::slurm_site::Site>,
     /// Intruder lattices: every case is run with each (`IntruderLattice(nx, nz)`: nx·nz
     /// intruders at y0, see docs/statistics.md); default one intruder.
     #[serde(default = "one_intruder")]

@@ -18,13 +18,15 @@
 //! runs), `plan.rs` (every task of a sweep and when one is finished), `jobs.rs` (running tasks
 //! as subprocesses), `collect.rs` (evaluating the finished cases) and `table.rs` (`sweep.csv`
 //! and `sweep_seeds.csv`). The plan printout, the task entry and the checks of the derived
-//! scenes are `sweep_plan.rs`, `sweep_task.rs` and `sweep_check.rs` beside this folder.
+//! scenes are `sweep_plan.rs` and `sweep_task.rs` beside this folder; the file's checks are `check.rs`, its SLURM section `slurm_site.rs`.
 
 mod cases;
+pub mod check;
 mod collect;
 mod file;
 mod jobs;
 mod plan;
+pub mod slurm_site;
 mod table;
 
 pub use cases::{Case, case_scene, cases, dev_scene, ref_scene};

@@ -1,7 +1,7 @@
 //! The command-line options of `granlift sweep` for SLURM and for the entries its batch
 //! scripts call (clap, flattened into [`crate::app::cli::Command::Sweep`]).
 
-use super::site::Site;
+use crate::app::sweep::slurm_site::Site;
 use clap::Args;
 use std::path::PathBuf;
 
