@@ -7,7 +7,7 @@ use crate::scene::schema::Scene;
 use crate::schedule::{self, Schedule};
 use crate::state::State;
 use crate::systems::broadphase::Lists;
-use crate::systems::contact::forces::ForceWork;
+use crate::systems::contact_pass::forces::ForceWork;
 use crate::systems::tether::TetherSpec;
 use crate::world::components::{ParticleId, Tether};
 use crate::world::{BuildError, build_world};

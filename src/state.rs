@@ -44,7 +44,7 @@ pub struct Kin {
 }
 
 /// The x, v, ω records read through a raw pointer: the contact pass reads them so while,
-/// where the contact pass also ends the step ([`crate::systems::fused_end`]), a block's
+/// where the contact pass also ends the step ([`crate::systems::contact_pass::fused_end`]), a block's
 /// thread updates its *far* particles in place, records no other block reads. No reference
 /// then ever covers a record another thread writes.
 #[derive(Debug, Clone, Copy)]

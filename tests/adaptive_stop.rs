@@ -65,16 +65,17 @@ fn a_run_stops_itself_and_a_resumed_one_at_the_same_step() {
     let o = run(&scene_with(&d, None), &full, &[]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let tether = std::fs::read_to_string(full.join("tether.csv")).unwrap();
+    let thermo = std::fs::read_to_string(full.join("thermo.csv")).unwrap();
     let (s, _, _) = granlift::scene::load(&scene_with(&d, Some((1.0, 0.0)))).unwrap();
     let rule = StopRule::of(&s).unwrap();
     let total = steps(&full);
-    // the tether.csv prefix up to a step (rows are written every 20 steps, t = step·dt)
-    let prefix = |step: u64| -> String {
+    // a file's prefix up to a step (t = step·dt in column `col`)
+    let prefix_of = |text: &str, col: usize, step: u64| -> String {
         let mut out = String::new();
-        for l in tether.lines() {
+        for l in text.lines() {
             let data = !l.starts_with('#') && l.as_bytes()[0].is_ascii_digit();
             if data {
-                let t: f64 = l.split(',').next().unwrap().parse().unwrap();
+                let t: f64 = l.split(',').nth(col).unwrap().parse().unwrap();
                 if (t / 1e-5).round() as u64 > step {
                     break;
                 }
@@ -84,10 +85,15 @@ fn a_run_stops_itself_and_a_resumed_one_at_the_same_step() {
         }
         out
     };
+    let prefix = |step: u64| prefix_of(&tether, 0, step);
+    // the SE the run sees at a check step: over the window `lift` would choose from the
+    // thermo and tether series written so far
     let se_at = |step: u64| -> Option<(f64, f64, f64)> {
-        let p = d.join("prefix.csv");
-        std::fs::write(&p, prefix(step)).unwrap();
-        rule.lift_se(&p).unwrap()
+        let p = d.join("prefix");
+        std::fs::create_dir_all(&p).unwrap();
+        std::fs::write(p.join("tether.csv"), prefix(step)).unwrap();
+        std::fs::write(p.join("thermo.csv"), prefix_of(&thermo, 1, step)).unwrap();
+        rule.window_se(&p, &s).unwrap()
     };
     let checks: Vec<(u64, f64, f64, f64)> = (1..)
         .map(|k| k * 2000)
@@ -125,6 +131,15 @@ fn a_run_stops_itself_and_a_resumed_one_at_the_same_step() {
         granlift::app::sweep::finished(&a, &sa),
         Ok(true),
         "a run its adaptive stop ended counts as finished (a sweep collects it, never reruns it)"
+    );
+    // the average `lift` quotes for the stopped run is the one the stop judged: it meets the
+    // target over enough correlation times
+    let r = granlift::lift::experiment::evaluate(&a, None, std::f64::consts::PI / 6.0).unwrap();
+    assert!(
+        r.lift_se <= target * (1.0 + 1e-9) && r.lift_t_over_tau >= min,
+        "lift quotes {} over T/tau {} for a run stopped at {target} over {min}",
+        r.lift_se,
+        r.lift_t_over_tau
     );
     let ta = std::fs::read_to_string(a.join("tether.csv")).unwrap();
     assert_eq!(

@@ -45,7 +45,7 @@ fn gas(dt: f64, normal: &str) -> String {
 
 /// Kinetic + elastic energy: U = (2/5) F δ for Hertz (F ∝ δ^(3/2)), ½ F δ for Hooke.
 fn energy(s: &granlift::sim::Sim, hertz: bool) -> f64 {
-    use granlift::systems::contact::forces::PartnerKind;
+    use granlift::systems::contact_pass::forces::PartnerKind;
     let mut u = 0.0;
     for c in s.forces.records() {
         let ra = s.state.radius[c.a as usize];

@@ -72,7 +72,7 @@ fn fused_steps_are_bit_identical_synchronized() {
 /// with contacts everywhere: blocks and pieces are fixed by the list, so every sum runs in
 /// the same order and 1, 2 and 3 threads agree to the bit (3 threads share the 2 force
 /// blocks unevenly: one thread has none). On 2 threads each thread has one block, and the
-/// contact pass does the end of step too (`systems::fused_end`), its far particles while the
+/// contact pass does the end of step too (`systems::contact_pass::fused_end`), its far particles while the
 /// other block's contacts still run; with each rebuild test (MeanFlow sums the displacements
 /// piece by piece).
 #[test]

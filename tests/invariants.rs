@@ -153,7 +153,7 @@ proptest! {
     fn every_glued_or_plate_overlap_is_a_contact_and_the_base_balances_the_particles(
         parts in proptest::collection::vec(near_base(), 100..220), big in any::<bool>(),
     ) {
-        use granlift::systems::contact::forces::PartnerKind;
+        use granlift::systems::contact_pass::forces::PartnerKind;
         let s = sim(&base_scene(&parts, big));
         // the force pass at the start ran with diagnostics: its glued contacts
         let mut found: Vec<(u32, u32)> = s

@@ -426,7 +426,7 @@ fn a_checkpoint_without_advect_profile_starts_cleanly() {
 /// min/avg/max): per section, each thread's busy time, whose per-pass maxima (the critical
 /// path) bound every thread's sum from above and the passes' wall time from below; on one
 /// thread there are no parallel passes and no table. Also where the contact pass does the
-/// end of step (one block per thread: `systems::fused_end`), whose one pass the timing
+/// end of step (one block per thread: `systems::contact_pass::fused_end`), whose one pass the timing
 /// splits into contact and integrate.
 #[test]
 fn bench_reports_thread_timing_on_two_threads() {

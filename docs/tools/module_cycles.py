@@ -3,7 +3,7 @@
 
     python3 docs/tools/module_cycles.py [DEPTH]
 
-Every non-test `crate::a::b::...` reference in the code of a file in src/ (comments and doc
+Every non-test `crate::a::b::...` reference in the code of a file in src/ (`use` trees expanded) (comments and doc
 links are not dependencies and are skipped) is an edge from the file's module
 to the referenced module, both cut to DEPTH path components (default 2: `systems::contact`,
 `app::sweep`); edges within one module or to a parent or child are ignored. Prints each
@@ -29,6 +29,61 @@ def key(p):
     return "::".join(p[:DEPTH])
 
 
+def expand(tree):
+    """The paths of a use tree: `a::{b, c::{d, e as f}, self}` -> a::b, a::c::d, a::c::e, a."""
+    tree = tree.strip()
+    if "{" not in tree:
+        return [tree.split(" as ")[0].strip()]
+    head, rest = tree.split("{", 1)
+    body = rest[: rest.rindex("}")]
+    parts, depth, cur = [], 0, ""
+    for ch in body:
+        if ch == "," and depth == 0:
+            parts.append(cur)
+            cur = ""
+            continue
+        depth += ch == "{"
+        depth -= ch == "}"
+        cur += ch
+    parts.append(cur)
+    head = head.rstrip(":")
+    out = []
+    for part in filter(str.strip, parts):
+        for q in expand(part):
+            out.append(head if q == "self" else head + "::" + q)
+    return out
+
+
+def references(text):
+    """Every `crate::` path of the code: use trees expanded, then the inline paths."""
+    refs = []
+    for tree in re.findall(r"\buse\s+crate::([^;]*);", text, flags=re.S):
+        refs.extend(expand(" ".join(tree.split())))
+    rest = re.sub(r"\buse\s+crate::[^;]*;", "", text, flags=re.S)
+    refs.extend(re.findall(r"crate::((?:[a-z_0-9]+::)*[a-z_0-9]+)", rest))
+    return refs
+
+
+# the modules that exist (every file and folder of src/), so that a reference to an item,
+# `crate::state::State`, counts as one to its module, `state`
+MODULES = set()
+for root, _, files in os.walk("src"):
+    for f in files:
+        if f.endswith(".rs"):
+            p = module_of(os.path.join(root, f))
+            for k in range(1, len(p) + 1):
+                MODULES.add(tuple(p[:k]))
+
+
+def module_path(ref):
+    """The longest prefix of a `crate::` path that is a module."""
+    p = ref.split("::")
+    for k in range(len(p), 0, -1):
+        if tuple(p[:k]) in MODULES:
+            return p[:k]
+    return p[:1]
+
+
 graph = collections.defaultdict(set)
 for root, _, files in os.walk("src"):
     for f in files:
@@ -40,8 +95,8 @@ for root, _, files in os.walk("src"):
         # code only: drop // comments (doc comments included) and string literals
         text = re.sub(r'"(?:[^"\\]|\\.)*"', '""', text)
         text = "\n".join(line.split("//")[0] for line in text.splitlines())
-        for ref in re.findall(r"crate::((?:[a-z_0-9]+::)*[a-z_0-9]+)", text):
-            b = key(ref.split("::"))
+        for ref in references(text):
+            b = key(module_path(ref))
             if a != b and not b.startswith(a + "::") and not a.startswith(b + "::"):
                 graph[a].add(b)
 

@@ -3,11 +3,14 @@
 //! target; `time.duration` is the cap.
 //!
 //! The SE is that of [`crate::lift::stats::average`] over the spring forces F_s,y in
-//! `tether.csv` from the averaging start (`output.profiles.start`), over m_I g_y. It is read
-//! back from the file as written (the same decimal digits an uninterrupted run, a resumed
-//! one and `granlift lift` see), and checked only at fixed step multiples, so a resumed or
-//! requeued case stops at exactly the step an uninterrupted one does. `granlift lift` may
-//! start its window later (MSER) and so quote a slightly larger SE than the stop saw.
+//! `tether.csv` over the window `granlift lift` would average over
+//! ([`crate::lift::experiment::averaging_window`]: from the averaging start, or later where
+//! MSER finds the flow or the spring not yet steady), over m_I g_y; T/τ and T are that
+//! window's. So a case stops only when the average `lift` quotes has reached the target (a
+//! flow still adapting to a large intruder moves the window's start and keeps the case
+//! running). The files are read back as written (the same decimal digits an uninterrupted
+//! run, a resumed one and `granlift lift` see), and checked only at fixed step multiples, so
+//! a resumed or requeued case stops at exactly the step an uninterrupted one does.
 
 use crate::lift::experiment::read_csv;
 use crate::lift::models::volume;
@@ -61,7 +64,8 @@ impl StopRule {
         }
     }
 
-    /// The lift SE over the tether series in `tether.csv` from the averaging start, the
+    /// The lift SE over the tether series in `tether.csv` from the averaging start (not
+    /// trimmed as `lift` trims it: [`StopRule::window_se`] is what the stop uses), the
     /// number of correlation times T/τ it spans and the averaging time T [s]; `None` while
     /// there are too few samples (under 32).
     pub fn lift_se(&self, tether_csv: &Path) -> Result<Option<(f64, f64, f64)>, String> {
@@ -87,11 +91,26 @@ impl StopRule {
         se <= self.target_se && t_over_tau >= self.min_t_over_tau && avg_s >= self.min_avg_s
     }
 
-    /// Has the target been reached?
-    pub fn reached(&self, tether_csv: &Path) -> Result<bool, String> {
+    /// Has the target been reached, over the window `lift` chooses in the run folder `dir`
+    /// (its `thermo.csv` and `tether.csv`)?
+    pub fn reached(&self, dir: &Path, scene: &Scene) -> Result<bool, String> {
         Ok(self
-            .lift_se(tether_csv)?
+            .window_se(dir, scene)?
             .is_some_and(|(se, n, t)| self.satisfied(se, n, t)))
+    }
+
+    /// The lift SE over the window `lift` chooses in the run folder `dir`, with its T/τ and
+    /// averaging time T [s]; `None` under 32 samples in the window.
+    pub fn window_se(&self, dir: &Path, scene: &Scene) -> Result<Option<(f64, f64, f64)>, String> {
+        let w = crate::lift::experiment::averaging_window(dir, scene)?;
+        let f: Vec<f64> =
+            w.t.iter()
+                .zip(&w.spring)
+                .filter(|(t, _)| **t >= w.t0)
+                .map(|(_, f)| *f)
+                .collect();
+        Ok(crate::lift::stats::average(&f, self.dt_sample)
+            .map(|a| (a.se / self.weight, a.t_over_tau, a.avg_s)))
     }
 }
 

@@ -6,7 +6,7 @@
 //! run with the scene's default diagnostic cadence (every `watchdog.every` steps), as a run
 //! would, but write no files.
 //!
-//! `--ab-prefetch` measures what the contact scan's prefetch (`systems::contact::prefetch`)
+//! `--ab-prefetch` measures what the contact scan's prefetch (`systems::prefetch`)
 //! gains on this scene and machine within one process: the timed steps alternate it off and
 //! on in windows of 10 steps in the order off, on, on, off (so a linear drift of the machine's
 //! speed cancels), and the time per step is summed per setting over the steps that are
@@ -44,12 +44,12 @@ pub struct BenchResult {
     /// before the timed steps, so set-up transients such as a scene's particle list are out).
     pub peak_rss_mb: Option<f64>,
     /// Whether the contact scan prefetched its partners (large scenes, see
-    /// `systems::contact::prefetch`).
+    /// `systems::prefetch`).
     pub prefetch: bool,
     /// The contact kernel that ran (`avx512f`, `avx2`, `scalar`; `--kernel`).
     pub kernel: String,
     /// Timed steps whose end of step the contact pass did (one force block per thread, see
-    /// `systems::fused_end`).
+    /// `systems::contact_pass::fused_end`).
     pub end_in_contact_steps: u64,
     /// Per section with parallel passes (two or more threads): the passes' wall time, their
     /// critical path (Σ of the slowest part per pass) and each thread's busy time [s].
@@ -215,7 +215,7 @@ pub fn bench(sim: &mut Sim, steps: u64, ab_prefetch: bool) -> BenchResult {
         thread_summary: (sim.timers.pass_threads() >= 2).then(|| sim.timers.thread_summary(wall)),
         peak_rss_mb: peak_rss_mb(),
         prefetch: sim.lists.prefetch_on(n),
-        kernel: crate::systems::contact::scan::simd_path().into(),
+        kernel: crate::systems::contact_pass::scan::simd_path().into(),
         end_in_contact_steps: sim.forces.fused_passes - fused0,
         core_round_trip_ns,
         ab_prefetch,

@@ -162,7 +162,7 @@ pub fn execute(command: Command) -> Result<(), Failure> {
             args,
         } => {
             if kernel == crate::app::cli::Kernel::Scalar {
-                crate::systems::contact::scan::force_scalar_kernel();
+                crate::systems::contact_pass::scan::force_scalar_kernel();
             }
             let (mut s, _) = load(&scene, &args.load_options())?;
             if let Some(src) = &tile_from {

@@ -186,23 +186,26 @@ pub fn intruder_phi_i(dir: &Path, scene: &crate::scene::Scene) -> Option<f64> {
     Some(super::intruder_cell::phi_i(&sites, &b, slot))
 }
 
-/// Evaluate an intruder run folder against an optional reference run folder.
-pub fn evaluate(dir: &Path, reference: Option<&Path>, sigma: f64) -> Result<LiftResult, String> {
-    let scene_text = std::fs::read_to_string(dir.join("scene.ron"))
-        .map_err(|e| format!("cannot read {}/scene.ron: {e}", dir.display()))?;
-    let scene: crate::scene::Scene = crate::scene::load::ron_options()
-        .from_str(&scene_text)
-        .map_err(|e| format!("{}/scene.ron: {e}", dir.display()))?;
-    let intr = scene
-        .intruder
-        .clone()
-        .ok_or_else(|| format!("{} is not an intruder run", dir.display()))?;
-    let model = crate::scene::resolve(&scene);
-    let d_p = model.d_ref;
-    let rho_p = model.rho_ref;
-    let g_y = model.gravity.y.abs();
-    let m_i = intr.density * volume(intr.diameter);
-    let weight = m_i * g_y;
+/// The averaging window of an intruder run as `lift` chooses it, and the tether series.
+pub struct AveragingWindow {
+    /// Its start [s]: the averaging start (`output.profiles.start`), or later where MSER finds
+    /// the kinetic energy, the mean u_x or the spring force not yet steady.
+    pub t0: f64,
+    pub reason: String,
+    /// Whether MSER finds the kinetic energy and the mean u_x steady.
+    pub flow_steady: bool,
+    /// `tether.csv`'s times [s] and spring forces F_s,y [N] from the averaging start.
+    pub t: Vec<f64>,
+    pub spring: Vec<f64>,
+}
+
+/// The window `lift` averages over (from the run's `thermo.csv` and `tether.csv` as written);
+/// the adaptive stop uses the same, so that a case stops only when the average `lift` will
+/// quote has reached its target.
+pub fn averaging_window(
+    dir: &Path,
+    scene: &crate::scene::Scene,
+) -> Result<AveragingWindow, String> {
     // steady state of the flow and of the spring
     let thermo = Table::read(&dir.join("thermo.csv"))?;
     let t = thermo.column("t_s")?;
@@ -239,6 +242,39 @@ pub fn evaluate(dir: &Path, reference: Option<&Path>, sigma: f64) -> Result<Lift
     let reason = format!(
         "start {start:.3} s; MSER steady from: KE {t_ke:.3} s, mean u_x {t_ux:.3} s, spring force {t_spring:.3} s"
     );
+    Ok(AveragingWindow {
+        t0,
+        reason,
+        flow_steady: ok_ke && ok_ux,
+        t: t_s_all,
+        spring: f_s_all,
+    })
+}
+
+/// Evaluate an intruder run folder against an optional reference run folder.
+pub fn evaluate(dir: &Path, reference: Option<&Path>, sigma: f64) -> Result<LiftResult, String> {
+    let scene_text = std::fs::read_to_string(dir.join("scene.ron"))
+        .map_err(|e| format!("cannot read {}/scene.ron: {e}", dir.display()))?;
+    let scene: crate::scene::Scene = crate::scene::load::ron_options()
+        .from_str(&scene_text)
+        .map_err(|e| format!("{}/scene.ron: {e}", dir.display()))?;
+    let intr = scene
+        .intruder
+        .clone()
+        .ok_or_else(|| format!("{} is not an intruder run", dir.display()))?;
+    let model = crate::scene::resolve(&scene);
+    let d_p = model.d_ref;
+    let rho_p = model.rho_ref;
+    let g_y = model.gravity.y.abs();
+    let m_i = intr.density * volume(intr.diameter);
+    let weight = m_i * g_y;
+    let AveragingWindow {
+        t0,
+        reason,
+        flow_steady,
+        t: ts,
+        spring: fs,
+    } = averaging_window(dir, &scene)?;
     let win: Vec<f64> = (0..ts.len())
         .filter(|&i| ts[i] >= t0)
         .map(|i| fs[i])
@@ -259,7 +295,7 @@ pub fn evaluate(dir: &Path, reference: Option<&Path>, sigma: f64) -> Result<Lift
         d_p_m: d_p,
         window_s: [t0, t1],
         window_reason: reason,
-        flow_steady: ok_ke && ok_ux,
+        flow_steady,
         lift: 1.0 - mean_fs / weight,
         lift_se: se_fs / weight,
         lift_avg_s: fs_avg.avg_s,
@@ -274,6 +310,8 @@ pub fn evaluate(dir: &Path, reference: Option<&Path>, sigma: f64) -> Result<Lift
     if let Some(l) = intr.lattice {
         use crate::world::intruder_lattice::MIN_GAP_DP;
         r.lattice = Some([l.nx, l.nz]);
+        // the smallest gap over the whole run, not only the window
+        let tether = Table::read(&dir.join("tether.csv"))?;
         if let Ok(g) = tether.column("min_gap_m") {
             let min = g.iter().copied().fold(f64::INFINITY, f64::min);
             if min.is_finite() {

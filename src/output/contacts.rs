@@ -26,14 +26,14 @@
 //! rounding), else 0. Entries are sorted by (id1, kind2, id2).
 //!
 //! The forces are the engine's own: the records of the step's diagnostic force evaluation
-//! ([`crate::systems::contact::forces::ContactRecord`]), i.e. the contact kernels' outputs
+//! ([`crate::systems::contact_pass::forces::ContactRecord`]), i.e. the contact kernels' outputs
 //! for this very state, not a re-evaluation. So the step of a contact frame is evaluated with
 //! diagnostics (which changes no result), and `run` counts it as observed.
 
 use crate::output::tags::Tags;
 use crate::sim::Sim;
 use crate::state::wrap_point;
-use crate::systems::contact::forces::PartnerKind;
+use crate::systems::contact_pass::forces::PartnerKind;
 use glam::DVec3;
 
 /// Relative tolerance of the sliding flag (see the module doc).

@@ -6,7 +6,7 @@
 //!   (build.rs; "unknown" / `null` without git, e.g. from a crate tarball);
 //! - `rustc`: `rustc -V` of the compiler that built it;
 //! - `simd`: the contact kernel chosen at run time (`avx512f`, `avx2`, `scalar`; see
-//!   [`crate::systems::contact::scan::simd_path`]; all give the same bits);
+//!   [`crate::systems::contact_pass::scan::simd_path`]; all give the same bits);
 //! - `threads`: the worker threads of the process (its rayon pool);
 //! - `cpu`: the host's CPU model (`model name` of /proc/cpuinfo, "unknown" where there is none).
 //!
@@ -48,7 +48,7 @@ impl Provenance {
                 _ => None,
             },
             rustc: env!("GRANLIFT_RUSTC").into(),
-            simd: crate::systems::contact::scan::simd_path().into(),
+            simd: crate::systems::contact_pass::scan::simd_path().into(),
             threads,
             cpu: cpu_model(),
         }

@@ -68,7 +68,7 @@ impl Timers {
         crate::systems::team::drain_times(&mut self.passes[Self::index(name)]);
     }
     /// Account one pass that did the contacts and then the end of step
-    /// ([`crate::systems::fused_end`]), `wall` long, in which thread b's contacts took
+    /// ([`crate::systems::contact_pass::fused_end`]), `wall` long, in which thread b's contacts took
     /// `split[b].0` seconds and its wait for the other threads' contacts `split[b].1`: each
     /// thread's busy time splits into contact and integrate (the wait is not busy: it shows
     /// as imbalance); the slowest contact part, and the wake-up and join, go to contact's

@@ -7,7 +7,7 @@
 use super::coarse_grain::{CgContact, CgFrame, CgParticle, NO_ID};
 use crate::sim::Sim;
 use crate::state::wrap_point;
-use crate::systems::contact::forces::PartnerKind;
+use crate::systems::contact_pass::forces::PartnerKind;
 use glam::DVec3;
 
 /// The frame of the current step (the last force evaluation must have been diagnostic).

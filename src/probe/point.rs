@@ -77,8 +77,8 @@ pub struct PointProbe {
     pub reading: Reading,
 }
 
-/// The default w scan: w/d̄ from 0.9 to 1.3.
-pub const W_SCAN: [f64; 7] = [0.9, 0.95, 1.0, 1.05, 1.1, 1.2, 1.3];
+/// The default w scan (the scene's default, `scene::schema`): w/d̄ from 0.9 to 1.3.
+pub use crate::scene::schema::W_SCAN;
 
 impl PointProbe {
     pub fn new(diameters: &[f64], d_p: f64, y: f64, centres: usize) -> Self {

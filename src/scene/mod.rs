@@ -3,6 +3,7 @@
 
 pub mod derived;
 pub mod finite;
+pub mod issue;
 pub mod limits;
 pub mod load;
 pub mod locate;

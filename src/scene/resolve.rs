@@ -5,6 +5,7 @@
 //! ([`crate::systems::contact::kernel`]) only sees [`PairParams`].
 
 use super::schema::*;
+pub use crate::systems::contact::law_spec::{DampingKind, LawSpec, NormalKind, TangentialKind};
 use crate::systems::contact::params::PairParams;
 pub use crate::systems::contact::rolling::RollingKind;
 use glam::DVec3;
@@ -38,42 +39,6 @@ impl SpeciesProps {
             inv_inertia: 1.0 / (0.4 * mass * radius * radius),
         }
     }
-}
-
-/// The elastic normal model, resolved.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum NormalKind {
-    Hertz,
-    Hooke,
-}
-
-/// The normal damping, resolved (`Restitution` becomes one of these).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum DampingKind {
-    /// γ sqrt(m*) (δ/4R*)^(1/4).
-    Eq8,
-    /// Constant dashpot.
-    Linear,
-    None,
-}
-
-/// The tangential model, resolved.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum TangentialKind {
-    Eq9,
-    Linear,
-    None,
-}
-
-/// Which kernel a scene runs.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct LawSpec {
-    pub normal: NormalKind,
-    pub damping: DampingKind,
-    pub tangential: TangentialKind,
-    pub sync: bool,
-    /// Rolling resistance ([`RollingKind::None`] without).
-    pub rolling: RollingKind,
 }
 
 /// A flat wall y = `y`; particles live above it if `up`.

@@ -10,7 +10,7 @@
 //!   tether                 F_y += −k_s (y − y0)             (only with an intruder)
 //!   integrate.kick         cross-block force shares, then v += F/m dt/2, ω += τ/I dt/2
 //!                          (inside the contact pass where each thread has one block:
-//!                          `systems::fused_end`)
+//!                          `systems::contact_pass::fused_end`)
 //!
 //!   observers (observers.rs), each at its declared cadence, in this order
 //!   watchdog               overlap and finiteness checks          state + diagnostics

@@ -2,7 +2,8 @@
 //! shows the whole step); [`Phase`] is the only record of a fused step's state.
 
 use crate::sim::Sim;
-use crate::systems::{contact, fused_end, gravity, integrate, tether};
+use crate::systems::contact_pass::{self as contact, fused_end};
+use crate::systems::{gravity, integrate, tether};
 
 /// Where a step stands between fused passes. Its fields are private to the schedule: outside
 /// it a phase can only be asked whether the state is synchronous.
@@ -12,7 +13,7 @@ pub struct Phase {
     /// state is not synchronous and must not be observed.
     started: bool,
     /// This step's end (kick, and the next step's start) was done by the contact pass
-    /// ([`crate::systems::fused_end`]); the schedule's kick is skipped once.
+    /// ([`crate::systems::contact_pass::fused_end`]); the schedule's kick is skipped once.
     ended: bool,
 }
 

@@ -2,9 +2,10 @@
 
 pub mod broadphase;
 pub mod contact;
-pub mod fused_end;
+pub mod contact_pass;
 pub mod gravity;
 pub mod integrate;
+pub mod prefetch;
 pub mod team;
 pub mod tether;
 pub mod watchdog;

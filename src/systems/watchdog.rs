@@ -5,7 +5,7 @@ use crate::scene::derived::shortest_contact;
 use crate::scene::resolve::Model;
 use crate::scene::schema::Scene;
 use crate::state::State;
-use crate::systems::contact::forces::{ForceWork, PartnerKind};
+use crate::systems::contact_pass::forces::{ForceWork, PartnerKind};
 
 /// Why a run was stopped.
 #[derive(Debug, Clone, thiserror::Error)]

@@ -93,7 +93,7 @@ impl Runner<'_> {
             {
                 self.streams.lengths().map_err(io("flushing the outputs"))?;
                 if rule
-                    .reached(&self.opts.out.join("tether.csv"))
+                    .reached(&self.opts.out, &self.scene)
                     .map_err(RunError::Io)?
                 {
                     if !self.opts.quiet {

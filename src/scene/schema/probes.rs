@@ -77,8 +77,11 @@ pub struct PointProbe {
     pub reading: crate::probe::readings::Reading,
 }
 
+/// The default w scan of the point probe: w/d̄ from 0.9 to 1.3.
+pub const W_SCAN: [f64; 7] = [0.9, 0.95, 1.0, 1.05, 1.1, 1.2, 1.3];
+
 fn default_w_scan() -> Vec<f64> {
-    crate::probe::point::W_SCAN.to_vec()
+    W_SCAN.to_vec()
 }
 
 fn default_point_every() -> u64 {

@@ -20,22 +20,7 @@ use fit::check_fit;
 use ranges::check_basic;
 use stability::check_time;
 
-/// Error or warning.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Severity {
-    Error,
-    Warning,
-}
-
-/// One problem with a scene.
-#[derive(Debug, Clone)]
-pub struct Issue {
-    pub severity: Severity,
-    /// Field path, e.g. `["contact", "normal", "k_n"]` or `["species[1]", "diameter"]`.
-    pub path: Vec<String>,
-    pub message: String,
-    pub help: Option<String>,
-}
+pub use crate::scene::issue::{Issue, Severity};
 
 /// Validate a scene. Returns every problem found (errors and warnings).
 pub fn validate(scene: &Scene) -> Vec<Issue> {

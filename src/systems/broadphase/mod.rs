@@ -22,6 +22,7 @@ pub mod history_carry;
 pub mod history_stash;
 pub mod large;
 pub mod pair_list;
+pub mod pieces;
 mod rebuild;
 mod rebuild_test;
 
@@ -73,7 +74,7 @@ pub struct Lists {
     pub block: usize,
     pub history: bool,
     /// Prefetch in the contact scan: `None` decides by the particles per thread
-    /// ([`crate::systems::contact::prefetch::wanted`]); results are the same either way.
+    /// ([`crate::systems::prefetch::wanted`]); results are the same either way.
     pub prefetch: Option<bool>,
     /// Rebuilds done so far.
     pub rebuilds: u64,
@@ -110,12 +111,12 @@ pub struct Lists {
     /// Per-piece partial sums of the end-of-step pass (workspace).
     pub finish_parts: Vec<Accum>,
     /// Slot ranges of the pieces of the end-of-step pass, and each block's first piece,
-    /// made at each build (workspace, see `integrate::plan`).
+    /// made at each build (workspace, see `pieces::plan`).
     pub finish_pieces: Vec<(u32, u32)>,
     pub finish_first: Vec<u32>,
-    /// Per piece: whether it is *near* (see `integrate::plan`).
+    /// Per piece: whether it is *near* (see `pieces::plan`).
     pub finish_near: Vec<bool>,
-    /// Workspace of `integrate::plan`.
+    /// Workspace of `pieces::plan`.
     span_tmp: Vec<(u32, u32)>,
 }
 
@@ -134,10 +135,10 @@ impl Lists {
 
     /// Whether the contact scan over `n` particles prefetches its partners: the override
     /// [`Self::prefetch`], else by particles per thread
-    /// ([`crate::systems::contact::prefetch::wanted`]).
+    /// ([`crate::systems::prefetch::wanted`]).
     pub fn prefetch_on(&self, n: usize) -> bool {
         self.prefetch
-            .unwrap_or_else(|| crate::systems::contact::prefetch::wanted(n))
+            .unwrap_or_else(|| crate::systems::prefetch::wanted(n))
     }
 
     /// Neighbour-list entries per mobile particle (half list, all kinds).

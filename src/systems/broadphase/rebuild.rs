@@ -145,7 +145,7 @@ impl Lists {
             self.extra_hist.resize(self.extra.len(), DVec3::ZERO);
             self.wall_hist.resize(self.walls.len(), DVec3::ZERO);
         }
-        crate::systems::integrate::plan(
+        super::pieces::plan(
             &self.ss.block_start,
             &self.ss.share_span,
             ns,

@@ -1,55 +1,43 @@
-//! Contacts: one file per sub-model (normal, damping, tangential, rolling), the pure kernel,
-//! and the contact pass that runs the lists (`forces.rs` and its parts). The scene's choice of
-//! models is turned into one monomorphised law by [`with_law!`], the one place that lists
-//! the kernels: [`evaluate`] runs the force loop of that law, `scene::derived` its binary
-//! collision.
+//! The contact law: one file per sub-model (normal, damping, tangential, rolling), the pure
+//! kernel, the parameter structs and the resolved choice of models ([`law_spec`]). The
+//! scene's choice is turned into one monomorphised law by [`with_law!`], the one place that
+//! lists the kernels: `systems::contact_pass::evaluate` runs the force loop of that law over
+//! the lists, `scene::derived` its binary collision. Nothing here depends on the scene, the
+//! state or the lists (the pass, `systems::contact_pass`, does).
 
-mod batch;
-mod batch_assembly;
-pub mod bench_timer;
 pub mod damping_eq8;
 pub mod damping_linear;
 pub mod damping_none;
-pub mod forces;
-mod glued_and_walls;
 pub mod kernel;
+pub mod law_spec;
 pub mod normal_hertz;
 pub mod normal_hooke;
 pub mod params;
-mod pass_data;
-pub mod prefetch;
 pub mod rolling;
 pub mod rolling_constant_torque;
 pub mod rolling_sds;
-pub mod scan;
 pub mod tangential_eq9_history;
 pub mod tangential_linear_history;
 pub mod tangential_none;
 pub mod traits;
-pub mod work;
-
-use crate::scene::resolve::{LawSpec, Model};
-use crate::state::State;
-use crate::systems::broadphase::Lists;
-use forces::ForceWork;
 
 /// `with_law!(spec, L => expr)`: `expr` with the type `L` bound to the monomorphised law of
-/// `spec` (a [`crate::scene::resolve::LawSpec`]): one [`traits::LawOf`] per combination of
+/// `spec` (a [`law_spec::LawSpec`]): one [`traits::LawOf`] per combination of
 /// the normal, damping and tangential kernels and the integrator, and with a rolling kernel
 /// ([`rolling::dispatch_rolling!`]) for the tangential models with history under the common
 /// step (what validation allows: rolling resistance compiles 12 more laws, not 36).
 macro_rules! with_law {
     ($spec:expr, $l:ident => $e:expr) => {{
-        use $crate::scene::resolve::NormalKind as NK;
+        use $crate::systems::contact::law_spec::NormalKind as NK;
         use $crate::systems::contact::{normal_hertz::Hertz, normal_hooke::Hooke};
-        let spec: $crate::scene::resolve::LawSpec = $spec;
+        let spec: $crate::systems::contact::law_spec::LawSpec = $spec;
         match spec.normal {
             NK::Hertz => $crate::systems::contact::with_law!(@damping spec, Hertz, $l => $e),
             NK::Hooke => $crate::systems::contact::with_law!(@damping spec, Hooke, $l => $e),
         }
     }};
     (@damping $s:ident, $n:ty, $l:ident => $e:expr) => {{
-        use $crate::scene::resolve::DampingKind as DK;
+        use $crate::systems::contact::law_spec::DampingKind as DK;
         use $crate::systems::contact::damping_eq8::Eq8Damping;
         use $crate::systems::contact::damping_linear::LinearDamping;
         use $crate::systems::contact::damping_none::NoDamping;
@@ -60,7 +48,7 @@ macro_rules! with_law {
         }
     }};
     (@tangential $s:ident, $n:ty, $d:ty, $l:ident => $e:expr) => {{
-        use $crate::scene::resolve::TangentialKind as TK;
+        use $crate::systems::contact::law_spec::TangentialKind as TK;
         use $crate::systems::contact::tangential_eq9_history::Eq9History;
         use $crate::systems::contact::tangential_linear_history::LinearHistory;
         use $crate::systems::contact::tangential_none::Frictionless;
@@ -97,18 +85,3 @@ macro_rules! with_law {
     }};
 }
 pub(crate) use with_law;
-
-/// Evaluate all contacts with the law of `spec` (dispatch once per step to the
-/// monomorphised loop of that law); with `end`, each block's end of step too, on its thread
-/// ([`crate::systems::fused_end`]; not with `diag`).
-pub fn evaluate(
-    spec: LawSpec,
-    st: &mut State,
-    lists: &mut Lists,
-    model: &Model,
-    work: &mut ForceWork,
-    diag: bool,
-    end: Option<&crate::systems::fused_end::FusedEnd>,
-) {
-    with_law!(spec, L => forces::compute::<L>(st, lists, model, work, diag, end))
-}

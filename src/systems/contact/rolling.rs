@@ -14,7 +14,7 @@
 //! [`RollingModel`], the kind [`RollingKind`] and their dispatch.
 
 use super::params::RollingParams;
-use crate::scene::validate::Issue;
+use crate::scene::issue::Issue;
 use glam::DVec3;
 
 /// A rolling-resistance kernel (a zero-sized type, so the force loop is monomorphised).
@@ -59,7 +59,7 @@ pub trait RollingSubModel {
 /// An error at `contact.rolling.<field>`.
 pub fn field_error(field: &str, message: String, help: Option<String>) -> Issue {
     Issue {
-        severity: crate::scene::validate::Severity::Error,
+        severity: crate::scene::issue::Severity::Error,
         path: vec!["contact".into(), "rolling".into(), field.into()],
         message,
         help,

@@ -12,7 +12,7 @@
 
 use super::params::RollingParams;
 use super::rolling::{Rolling, RollingSubModel, check_non_negative};
-use crate::scene::validate::Issue;
+use crate::scene::issue::Issue;
 use glam::DVec3;
 
 /// The scene's fields: `mu_r`, the coefficient of rolling friction [-].

@@ -18,7 +18,7 @@
 use super::kernel::rotate_into_plane;
 use super::params::RollingParams;
 use super::rolling::{Rolling, RollingSubModel, check_non_negative};
-use crate::scene::validate::Issue;
+use crate::scene::issue::Issue;
 use glam::DVec3;
 
 /// The scene's fields: rolling stiffness `k_r` [N/m], dashpot `gamma_r` [kg/s], rolling

@@ -2,12 +2,12 @@
 //! the glued-sphere and wall pass): the read-only inputs, the small–small list's arrays and
 //! one block's outputs.
 
-use super::params::PairParams;
 use super::work::Diag;
 use crate::scene::resolve::WallSpec;
 use crate::state::KinView;
 use crate::systems::broadphase::large::{ExtraPair, WallPair};
 use crate::systems::broadphase::pair_list::CrossShare;
+use crate::systems::contact::params::PairParams;
 use glam::DVec3;
 
 /// Read-only inputs of the pair loops.

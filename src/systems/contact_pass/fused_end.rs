@@ -8,7 +8,7 @@
 //! and its thread more end-of-step work: the join after the contacts makes the other thread
 //! wait once for nothing. Here each thread, right after its block's contacts, does the end of
 //! step of its block's *far* particles (those no other block reads or sends shares to, see
-//! [`integrate::plan`]) while the other threads are still on their contacts, then waits for
+//! [`crate::systems::broadphase::pieces::plan`]) while the other threads are still on their contacts, then waits for
 //! all blocks, then does its *near* particles (their shares added first). The step then
 //! costs about the larger of the threads' sums of contacts and end of step. (A weight for
 //! the end-of-step work in the block balance was measured and tilted the sums the other
@@ -28,11 +28,11 @@
 //! blocks per thread (the large beds) it was measured to lose (docs/performance-log.md: the
 //! second pass over scattered boundary particles costs more than the far ones save).
 
+use super::forces::ForceWork;
 use crate::scene::resolve::Model;
 use crate::state::{Kin, State};
 use crate::systems::broadphase::pair_list::CrossShare;
 use crate::systems::broadphase::{Accum, Lists};
-use crate::systems::contact::forces::ForceWork;
 use crate::systems::integrate::{self, Finish, Update};
 use crate::systems::team::{self, Padded, SharedMut};
 use glam::DVec3;
@@ -152,7 +152,7 @@ pub fn contact_and_finish(
             near: &w.near,
             parts: SharedMut::new(&mut w.parts),
         };
-        crate::systems::contact::evaluate(model.law, st, lists, model, forces, false, Some(&end));
+        super::evaluate(model.law, st, lists, model, forces, false, Some(&end));
     }
     lists.put_rebuild_inputs(view);
     let mut total = Accum::default();

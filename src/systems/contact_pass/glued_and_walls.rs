@@ -8,14 +8,14 @@
 //! the value passed in (+0 for a block, the blocks' sum for the serial pass), so the order of
 //! summation is that of the list whoever runs the pass.
 
-use super::kernel::{PairOut, pair_force};
-use super::params::PairParams;
 use super::pass_data::{Ctx, Rows};
-use super::rolling::Rolling;
-use super::traits::{Law, Tangential};
 use super::work::{Diag, PartnerKind};
 use crate::scene::resolve::WallSpec;
 use crate::systems::broadphase::large::{ExtraPair, WallPair, wall_distance};
+use crate::systems::contact::kernel::{PairOut, pair_force};
+use crate::systems::contact::params::PairParams;
+use crate::systems::contact::rolling::Rolling;
+use crate::systems::contact::traits::{Law, Tangential};
 use glam::DVec3;
 
 /// A pair outside the small–small list (branch vector `r`, radii summing to `rs`, relative

@@ -2,18 +2,18 @@
 //! (not used by the simulation).
 
 use super::batch::{Batch, LANES, kernel_lanes};
-use super::params::PairParams;
 #[cfg(target_arch = "x86_64")]
 use super::scan::simd_level;
-use super::traits::Law;
+use crate::systems::contact::params::PairParams;
+use crate::systems::contact::traits::Law;
 
 /// Time the batched kernel alone on `n` synthetic Table 1 contacts (for benches): returns
 /// seconds per contact.
 pub fn time_kernel_batched(n: usize, reps: usize) -> f64 {
-    use super::damping_eq8::Eq8Damping;
-    use super::normal_hertz::Hertz;
-    use super::tangential_eq9_history::Eq9History;
-    use super::traits::LawOf;
+    use crate::systems::contact::damping_eq8::Eq8Damping;
+    use crate::systems::contact::normal_hertz::Hertz;
+    use crate::systems::contact::tangential_eq9_history::Eq9History;
+    use crate::systems::contact::traits::LawOf;
     type Eq89 = LawOf<Hertz, Eq8Damping, Eq9History, false>;
     let pp = [PairParams {
         inv_4rstar: 200.0,

@@ -75,7 +75,7 @@ impl Diag {
 pub struct ForceWork {
     /// One per block, plus one for the serial pass (last).
     pub diags: Vec<Diag>,
-    /// Per block of the last pass with the end of step ([`crate::systems::fused_end`]):
+    /// Per block of the last pass with the end of step ([`crate::systems::contact_pass::fused_end`]):
     /// seconds of its contacts, and of its wait for the other blocks' contacts.
     pub fused_split: Vec<Padded<(f64, f64)>>,
     /// Blocks whose contacts are done, in a pass with the end of step.
