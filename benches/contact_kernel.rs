@@ -7,7 +7,7 @@ fn bench_kernel(c: &mut Criterion) {
     c.bench_function("contact_kernel_ns_per_contact", |b| {
         b.iter_custom(|iters| {
             let per_contact =
-                granlift::systems::contact::forces::time_kernel_batched(8192, iters as usize);
+                granlift::systems::contact_pass::forces::time_kernel_batched(8192, iters as usize);
             std::time::Duration::from_secs_f64(per_contact * iters as f64)
         })
     });
