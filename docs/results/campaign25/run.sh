@@ -7,13 +7,17 @@
 # 2026-12-22 runs from the 23.71 s flow and are never overwritten); the run folders and
 # checkpoints stay in WORK.
 #
-#   sh docs/results/campaign25/run.sh BIN WORK
+#   sh docs/results/campaign25/run.sh BIN WORK              # the four sweeps, two lanes
+#   sh docs/results/campaign25/run.sh BIN WORK SWEEP...     # these sweeps, one lane of 2 threads
 #
+# (e.g. `... BIN WORK lattice_d4 lattice_d2`, the lattice independence check.)
 # BIN: a granlift binary built from one named commit (recorded in every summary.json under
 # provenance.git_commit); WORK: the run folders and the shared cache of developed flows.
 set -eu
-BIN=${1:?usage: run.sh BIN WORK}
-WORK=${2:?usage: run.sh BIN WORK}
+BIN=${1:?usage: run.sh BIN WORK [SWEEP...]}
+WORK=${2:?usage: run.sh BIN WORK [SWEEP...]}
+shift 2
+THREADS=1
 HERE=$(cd "$(dirname "$0")" && pwd)
 REPO=$(cd "$HERE/../../.." && pwd)
 mkdir -p "$WORK"
@@ -43,7 +47,7 @@ lane() {
         echo "$(date -u +%FT%TZ) start $s"
         rc=0
         nice -n 19 "$BIN" sweep "$REPO/scenes/sweeps/campaign25/$s.ron" --out "$WORK/$s" \
-            --cache "$WORK/cache" --jobs 1 --threads 1 --quiet || rc=$?
+            --cache "$WORK/cache" --jobs 1 --threads "$THREADS" --quiet || rc=$?
         collect "$s"
         if [ "$rc" -ne 0 ]; then
             echo "$(date -u +%FT%TZ) stopped $s (exit $rc)"
@@ -53,6 +57,11 @@ lane() {
     done
 }
 
+if [ "$#" -gt 0 ]; then
+    THREADS=2
+    lane "$@" >> "$WORK/lane_$1.log" 2>&1
+    exit
+fi
 lane fig7_large fig7_small > "$WORK/lane1.log" 2>&1 &
 lane fig12 fig8 > "$WORK/lane2.log" 2>&1 &
 wait
