@@ -308,7 +308,10 @@ fn csv(st: &Steady, run: &Path) -> String {
         run.display(),
         st.window_s,
         st.steady_from
-            .map_or("never (not steady)".to_string(), |t| format!("t = {t} s"))
+            .map_or("never (not steady)".to_string(), |t| format!(
+                "t = {} s",
+                ns(t)
+            ))
     );
     s +=
         "# t0_s, t1_s: the window; per series (ux: mean_ux_m_s [m/s], ke: kinetic_energy_j [J]):\n";
@@ -334,7 +337,7 @@ fn csv(st: &Steady, run: &Path) -> String {
     s += "\n";
     for k in 0..st.series[0].windows.len() {
         let w0 = &st.series[0].windows[k];
-        let mut row = vec![w0.t0.to_string(), w0.t1.to_string()];
+        let mut row = vec![ns(w0.t0).to_string(), ns(w0.t1).to_string()];
         for r in &st.series {
             let w = &r.windows[k];
             let (b, e, c) = r
@@ -383,13 +386,20 @@ fn table(st: &Steady) -> String {
     }
     s += &match st.steady_from {
         Some(t) => format!(
-            "steady from t = {t} s: from there to the end the drift of every series is within 2 SE of zero\n"
+            "steady from t = {} s: from there to the end the drift of every series is within 2 SE of zero\n",
+            ns(t)
         ),
         None => format!(
             "not steady: from every window start with {MIN_TAIL} windows left, a series drifts by more than 2 SE\n"
         ),
     };
     s
+}
+
+/// A window time rounded to the nanosecond, so that `from + k W` prints as the time it
+/// names (33.71005, not 33.710049999999995).
+fn ns(t: f64) -> f64 {
+    (t * 1e9).round() / 1e9
 }
 
 #[cfg(test)]
