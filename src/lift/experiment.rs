@@ -421,7 +421,9 @@ pub fn evaluate(dir: &Path, reference: Option<&Path>, sigma: f64) -> Result<Lift
             Some((p, t)) => (Some(p.value), Some(t.value)),
             None => (r.p0_pa, r.t0_j),
         };
-        if let (Some(p0), Some(t0v)) = (p0_mean, t0_mean) {
+        // only where this run has its own probe series (without one there is no P1, T1: a
+        // ΔP/P0 of −1 would be silently wrong)
+        if let (Some(p0), Some(t0v), true) = (p0_mean, t0_mean, probe.is_some()) {
             r.p0_basis = if centred.is_some() {
                 "centred on bed particles"
             } else {
