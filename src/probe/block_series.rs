@@ -91,6 +91,78 @@ impl<A: Accumulated> BlockSeries<A> {
     }
 }
 
+/// Fewest blocks a [`MergingBlocks`] keeps once it has that many samples; it holds between
+/// this and twice as many.
+pub const MIN_BLOCKS: usize = 64;
+
+/// Block values of many figures (a whole profile: one column per quantity and height) in a
+/// bounded number of blocks: blocks start one sample long, and whenever there are
+/// 2 [`MIN_BLOCKS`] of them neighbours are merged in pairs (their values averaged: blocks hold
+/// equal sample counts) and the block length doubles. So the memory stays bounded on runs of
+/// any length while `average` of a column still sees 64–128 blocks, each of equal length;
+/// blocks longer than the correlation time simply give τ ≈ 1/2 block (batch means).
+#[derive(Debug, Clone, Default, Serialize, Deserialize, PartialEq)]
+pub struct MergingBlocks<A> {
+    mark: Option<A>,
+    /// Samples per block (a power of two).
+    pub per_block: u64,
+    /// End time of each block [s].
+    pub t: Vec<f64>,
+    /// `columns[j][k]`: figure j of block k.
+    pub columns: Vec<Vec<f64>>,
+}
+
+impl<A: Accumulated> MergingBlocks<A> {
+    /// Call after every sample added to `acc` (as [`BlockSeries::after_sample`]).
+    pub fn after_sample(&mut self, acc: &A, derive: impl FnOnce(&A) -> Vec<f64>) {
+        if self.per_block == 0 {
+            self.per_block = 1;
+            if acc.samples() > 1 {
+                // resumed from a checkpoint without blocks: start at the next sample
+                self.mark = Some(acc.clone());
+                return;
+            }
+        }
+        let done = acc.samples() - self.mark.as_ref().map_or(0, |m| m.samples());
+        if done < self.per_block {
+            return;
+        }
+        let block = match &self.mark {
+            Some(m) => acc.since(m),
+            None => acc.clone(),
+        };
+        let v = derive(&block);
+        if self.columns.is_empty() {
+            self.columns = vec![Vec::new(); v.len()];
+        }
+        for (c, x) in self.columns.iter_mut().zip(v) {
+            c.push(x);
+        }
+        self.t.push(acc.t_last());
+        self.mark = Some(acc.clone());
+        if self.t.len() == 2 * MIN_BLOCKS {
+            let pairs = |c: &[f64]| c.chunks(2).map(|p| 0.5 * (p[0] + p[1])).collect();
+            for c in self.columns.iter_mut() {
+                *c = pairs(c);
+            }
+            self.t = self.t.chunks(2).map(|p| p[1]).collect();
+            self.per_block *= 2;
+        }
+    }
+
+    /// The average of column `j` over every block (`None` under 32 blocks or where a block
+    /// value is not finite); Δt is the block duration.
+    pub fn average(&self, j: usize) -> Option<crate::lift::stats::Average> {
+        let x = self.columns.get(j)?;
+        let n = x.len();
+        if n < 2 || x.iter().any(|v| !v.is_finite()) {
+            return None;
+        }
+        let dt = (self.t[n - 1] - self.t[0]) / (n - 1) as f64;
+        crate::lift::stats::average(x, dt)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -213,5 +285,41 @@ mod tests {
         }
         let m = ratios.iter().sum::<f64>() / 20.0;
         assert!((m - 1.0).abs() < 0.05, "mean ratio {m}");
+    }
+
+    #[test]
+    fn merging_blocks_stay_bounded_and_keep_the_mean_and_the_se() {
+        // 100,000 samples of an AR(1) (r = 0.9, τ = 9.5 samples): 64–128 blocks at the end,
+        // of equal length, whose mean is the mean of the samples the blocks cover, and whose
+        // SE is the exact one within 25 % (the scatter of an SE from ~100 blocks is ~7 %)
+        let mut r64: u64 = 99;
+        let mut u = move || {
+            r64 = r64
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((r64 >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+        };
+        let (rho, n) = (0.9f64, 100_000u64);
+        let (mut acc, mut mb) = (Sum::default(), MergingBlocks::default());
+        let mut x = 0.0;
+        let mut all = vec![];
+        for k in 0..n {
+            let g = (-2.0 * u().ln()).sqrt() * (2.0 * std::f64::consts::PI * u()).cos();
+            x = rho * x + g;
+            all.push(x);
+            acc.s += x;
+            acc.n += 1;
+            acc.t = (k + 1) as f64;
+            mb.after_sample(&acc, mean);
+        }
+        let nb = mb.t.len();
+        assert!((MIN_BLOCKS..2 * MIN_BLOCKS).contains(&nb), "{nb} blocks");
+        let covered = nb as u64 * mb.per_block;
+        let m = all[..covered as usize].iter().sum::<f64>() / covered as f64;
+        let a = mb.average(0).unwrap();
+        assert!((a.mean - m).abs() < 1e-9, "{} vs {m}", a.mean);
+        let exact = (1.0 / (1.0 - rho * rho) * (1.0 + rho) / (1.0 - rho) / covered as f64).sqrt();
+        assert!((a.se / exact - 1.0).abs() < 0.25, "{} vs {exact}", a.se);
+        assert!((a.avg_s - covered as f64).abs() < 1e-6 * covered as f64);
     }
 }

@@ -7,13 +7,17 @@
 //!   μ = |σ_xy|/P at the first CG height ≥ y0 (where `lift` reads `mu_bulk`) and P at y0
 //!   [Pa] (interpolated, as `P_at_y0_pa`).
 //!
+//! And the profiles height by height (`profiles_se.csv`, beside `profiles.csv`): the SE of
+//! each slab row's φ, u_x and weight above, and of each CG row's P, σ_yy, σ_xy, T, φ, u_x and
+//! μ, from [`MergingBlocks`] (64–128 blocks of equal length over the whole profile window).
+//!
 //! The values quoted beside them (`h_c_m`, `phi_bulk`, `I_theta`, …) stay those of the whole
 //! average; see the module doc of `probe::block_series` for why the block SE is theirs.
 
 use super::Runner;
 use super::observe::base_floor;
 use crate::lift::stats::Average;
-use crate::probe::block_series::BlockSeries;
+use crate::probe::block_series::{BlockSeries, MergingBlocks};
 use crate::probe::cg_profiles::{Bagnold, CgProfiles, interpolate};
 use crate::probe::slab::{SlabAccumulator, surface_and_bulk};
 use serde::{Deserialize, Serialize};
@@ -28,7 +32,25 @@ pub const CG_FIGURES: [&str; 3] = ["I_theta", "mu_at_y0", "P_at_y0_pa"];
 pub struct BulkBlocks {
     pub slab: BlockSeries<SlabAccumulator>,
     pub cg: BlockSeries<CgProfiles>,
+    /// The profiles height by height (absent in older checkpoints).
+    #[serde(default)]
+    pub slab_rows: MergingBlocks<SlabAccumulator>,
+    #[serde(default)]
+    pub cg_rows: MergingBlocks<CgProfiles>,
 }
+
+/// The slab profile's quantities in `profiles_se.csv`, in column order.
+const SLAB_ROWS: [&str; 3] = ["phi", "ux_m_s", "weight_above_pa"];
+/// The CG profile's quantities in `profiles_se.csv`, in column order.
+const CG_ROWS: [&str; 7] = [
+    "cg_p_pa",
+    "cg_syy_pa",
+    "cg_sxy_pa",
+    "cg_t_j",
+    "cg_phi",
+    "cg_ux_m_s",
+    "mu_bulk",
+];
 
 impl Runner<'_> {
     /// The height of the point probe and the CG figures at y0: the intruder's y0, else the
@@ -64,6 +86,13 @@ impl Runner<'_> {
                 surface_and_bulk(&b.rows(area), floor, d)
                     .map_or(vec![f64::NAN; 2], |(h, phi)| vec![h, phi])
             });
+            self.obs.blocks.slab_rows.after_sample(s, |b| {
+                let rows = b.rows(area);
+                let mut v: Vec<f64> = rows.iter().map(|r| r.phi).collect();
+                v.extend(rows.iter().map(|r| r.ux));
+                v.extend(rows.iter().map(|r| r.weight_above));
+                v
+            });
         }
     }
 
@@ -88,6 +117,22 @@ impl Runner<'_> {
             let p = interpolate(&rows, y0, |r| r.p);
             [i, mu, p].map(|x| x.unwrap_or(f64::NAN)).to_vec()
         });
+        self.obs.blocks.cg_rows.after_sample(cg, |b| {
+            let rows = b.rows(d_p, rho);
+            let fields: [fn(&crate::probe::cg_profiles::CgRow) -> f64; 7] = [
+                |r| r.p,
+                |r| r.syy,
+                |r| r.sxy,
+                |r| r.temperature,
+                |r| r.phi,
+                |r| r.ux,
+                |r| r.mu,
+            ];
+            fields
+                .iter()
+                .flat_map(|f| rows.iter().map(f).collect::<Vec<_>>())
+                .collect()
+        });
     }
 
     /// Each bulk figure's block average over the whole series (absent where a series is
@@ -108,4 +153,77 @@ impl Runner<'_> {
         }
         m
     }
+
+    /// `profiles_se.csv`: the SE of every profile row (`None` before the profiles have 32
+    /// blocks). Heights as in `profiles.csv`; an empty field where a row's series is under 32
+    /// blocks or not finite (an empty slab, a CG sphere without particles).
+    pub(super) fn profiles_se_csv(&self) -> Option<String> {
+        let slab = self.obs.slab.as_ref()?;
+        let sb = &self.obs.blocks.slab_rows;
+        if sb.t.len() < 32 {
+            return None;
+        }
+        let nb = slab.n_half / 2;
+        let cb = &self.obs.blocks.cg_rows;
+        let nh = self.obs.probes.cg.as_ref().map_or(0, |c| c.heights.len());
+        let with_cg = cb.t.len() >= 32 && nh == nb;
+        let mut s = format!(
+            "# granlift {} profiles_se.csv of scene {}: the standard error of each row of profiles.csv\n# {}\n",
+            env!("CARGO_PKG_VERSION"),
+            self.scene.name,
+            crate::output::provenance::Provenance::current().header_line()
+        );
+        s += &format!("# slab rows: {}\n", span(sb));
+        if with_cg {
+            s += &format!("# CG rows: {}\n", span(cb));
+        }
+        s += "# columns: y_m (the slab centre); <q>_se: the SE of profiles.csv's <q> at that height, from the block values with their correlation (docs/statistics.md, \"The model inputs\"); <q>_t_over_tau: the averaging time over the correlation time (resolved at 50 or more)\n";
+        let names: Vec<&str> = SLAB_ROWS
+            .iter()
+            .chain(if with_cg { CG_ROWS.iter() } else { [].iter() })
+            .copied()
+            .collect();
+        let mut head = vec!["y_m".to_string()];
+        for n in &names {
+            head.push(format!("{n}_se"));
+            head.push(format!("{n}_t_over_tau"));
+        }
+        s += &head.join(",");
+        s += "\n";
+        for k in 0..nb {
+            let mut row = vec![format!("{:.6e}", slab.y0 + (k as f64 + 0.5) * slab.bin)];
+            let mut put = |a: Option<crate::lift::stats::Average>| match a {
+                Some(a) => {
+                    row.push(format!("{:.4e}", a.se));
+                    row.push(format!("{:.1}", a.t_over_tau));
+                }
+                None => {
+                    row.push(String::new());
+                    row.push(String::new());
+                }
+            };
+            for q in 0..SLAB_ROWS.len() {
+                put(sb.average(q * nb + k));
+            }
+            if with_cg {
+                for q in 0..CG_ROWS.len() {
+                    put(cb.average(q * nh + k));
+                }
+            }
+            s += &row.join(",");
+            s += "\n";
+        }
+        Some(s)
+    }
+}
+
+/// "N blocks of M samples ending t0 to t1 s" of a non-empty [`MergingBlocks`].
+fn span<A>(b: &MergingBlocks<A>) -> String {
+    format!(
+        "{} blocks of {} samples ending {:.6} to {:.6} s",
+        b.t.len(),
+        b.per_block,
+        b.t[0],
+        b.t[b.t.len() - 1]
+    )
 }

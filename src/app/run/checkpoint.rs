@@ -62,6 +62,10 @@ impl Runner<'_> {
             .probes
             .write(&self.opts.out, &self.scene, bin)
             .map_err(io("writing probe files"))?;
+        if let Some(s) = self.profiles_se_csv() {
+            write_atomic(&self.opts.out.join("profiles_se.csv"), s.as_bytes())
+                .map_err(io("writing profiles_se.csv"))?;
+        }
         if !self.obs.phi_i.is_empty() {
             let mut s = format!(
                 "# granlift {} phi_i.csv of scene {}: the intruders' solid fraction phi_I = V_I / (radical Voronoi cell volume), van der Vaart Eq. (6), at every 4th point-probe sample\n# {}\n",
