@@ -40,6 +40,7 @@ pub struct BlockSeries<A> {
     /// End time of each block [s].
     pub t: Vec<f64>,
     /// `columns[j][k]`: figure j of block k (NaN where the block could not give it).
+    #[serde(with = "nan_as_null")]
     pub columns: Vec<Vec<f64>>,
 }
 
@@ -108,7 +109,8 @@ pub struct MergingBlocks<A> {
     pub per_block: u64,
     /// End time of each block [s].
     pub t: Vec<f64>,
-    /// `columns[j][k]`: figure j of block k.
+    /// `columns[j][k]`: figure j of block k (NaN where the block could not give it).
+    #[serde(with = "nan_as_null")]
     pub columns: Vec<Vec<f64>>,
 }
 
@@ -163,12 +165,34 @@ impl<A: Accumulated> MergingBlocks<A> {
     }
 }
 
+/// Block values through JSON (a checkpoint's metadata): JSON has no NaN, so a value that is
+/// not finite is written as `null` and read back as NaN (serde_json would otherwise write
+/// `null` and fail to read it into an f64).
+mod nan_as_null {
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    pub fn serialize<S: Serializer>(v: &[Vec<f64>], s: S) -> Result<S::Ok, S::Error> {
+        let o: Vec<Vec<Option<f64>>> = v
+            .iter()
+            .map(|c| c.iter().map(|x| x.is_finite().then_some(*x)).collect())
+            .collect();
+        o.serialize(s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<Vec<f64>>, D::Error> {
+        let o: Vec<Vec<Option<f64>>> = Vec::deserialize(d)?;
+        Ok(o.into_iter()
+            .map(|c| c.into_iter().map(|x| x.unwrap_or(f64::NAN)).collect())
+            .collect())
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
     /// A toy accumulator: Σ x and the sample count.
-    #[derive(Debug, Clone, Default, PartialEq)]
+    #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
     struct Sum {
         s: f64,
         n: u64,
@@ -321,5 +345,22 @@ mod tests {
         let exact = (1.0 / (1.0 - rho * rho) * (1.0 + rho) / (1.0 - rho) / covered as f64).sqrt();
         assert!((a.se / exact - 1.0).abs() < 0.25, "{} vs {exact}", a.se);
         assert!((a.avg_s - covered as f64).abs() < 1e-6 * covered as f64);
+    }
+
+    #[test]
+    fn block_values_that_are_not_finite_survive_a_checkpoint() {
+        let mut bs: BlockSeries<Sum> = BlockSeries::default();
+        let mut acc = Sum::default();
+        for k in 0..10 {
+            acc.s += 1.0;
+            acc.n += 1;
+            acc.t = k as f64;
+            bs.after_sample(&acc, |_| vec![f64::NAN, 2.0]);
+        }
+        let back: BlockSeries<Sum> =
+            serde_json::from_value(serde_json::to_value(&bs).unwrap()).unwrap();
+        assert!(back.columns[0].iter().all(|x| x.is_nan()));
+        assert_eq!(back.columns[1], bs.columns[1]);
+        assert_eq!(back.t, bs.t);
     }
 }

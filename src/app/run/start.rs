@@ -114,7 +114,15 @@ pub(super) fn resume(
         )));
     }
     let sim = Sim::from_checkpoint(scene.clone(), &ck)?;
-    let obs: Observers = serde_json::from_value(ck.meta.observers.clone()).unwrap_or_default();
+    // the accumulators are part of the run's results: a checkpoint whose accumulators do not
+    // read back is refused, never resumed with empty ones (which would silently drop every
+    // profile and probe sample before it)
+    let obs: Observers = serde_json::from_value(ck.meta.observers.clone()).map_err(|e| {
+        RunError::Refused(format!(
+            "cannot resume: the observers' accumulators in {} do not read back ({e}); the checkpoint was written by another granlift or is damaged",
+            opts.out.join("checkpoint.bin").display()
+        ))
+    })?;
     let len = |k: &str| ck.meta.streams.get(k).copied().unwrap_or(0);
     let thermo = thermo::reopen(opts, &len)?;
     let tether = tether::reopen(&sim, opts, &len)?;
