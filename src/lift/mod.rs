@@ -10,4 +10,5 @@ pub mod propagate;
 pub mod seeds;
 pub mod stats;
 pub mod voronoi;
+pub mod window;
 pub mod york;
