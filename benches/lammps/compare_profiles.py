@@ -291,6 +291,12 @@ def main():
               f"± {c['lammps_se']:.2g} ({100 * c['relative_difference']:+.2f} %){z}")
 
 
+def nice_step(x):
+    """The tick step of 1, 2 or 5 times a power of ten nearest above x."""
+    e = 10 ** math.floor(math.log10(x))
+    return next(m * e for m in (1, 2, 5, 10) if m * e >= x)
+
+
 def svg(out, nslab, gran, lam, lweight, h):
     """Four panels against y: phi, u_x, sigma_yy (with the weights above), mu."""
     top = h + 2 * D_P
@@ -313,13 +319,15 @@ def svg(out, nslab, gran, lam, lweight, h):
     for i, (label, curves, xr) in enumerate(panels):
         x0 = ml + i * (pw + 50)
         vals = [v for _, c in curves for v in c if v == v]
-        lo, hi = xr if xr else (min(0.0, min(vals)), max(vals) * 1.05)
+        lo, hi = xr if xr else (0.0, max(vals) * 1.05)
+        step = nice_step((hi - lo) / 4)
         X = lambda v: x0 + (v - lo) / (hi - lo) * pw
         Y = lambda y: mt + ph - y / top * ph
         s.append(f'<rect x="{x0}" y="{mt}" width="{pw}" height="{ph}" fill="none" stroke="black"/>')
-        for t in range(5):
-            v = lo + t * (hi - lo) / 4
-            s.append(f'<text x="{X(v):.1f}" y="{mt + ph + 14}" text-anchor="middle" font-size="10">{v:.3g}</text>')
+        v = lo
+        while v <= hi + 1e-12:
+            s.append(f'<text x="{X(v):.1f}" y="{mt + ph + 14}" text-anchor="middle" font-size="10">{v:g}</text>')
+            v = round(v + step, 10)
         s.append(f'<text x="{x0 + pw / 2}" y="{mt + ph + 30}" text-anchor="middle">{label}</text>')
         if i == 0:
             for t in range(5):
