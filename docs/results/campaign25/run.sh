@@ -31,7 +31,8 @@ collect() {
         [ -f "$f" ] && cp "$f" "$dst/"
     done
     for c in "$WORK/$s"/case_* "$WORK/$s"/ref_*; do
-        [ -f "$c/summary.json" ] || continue
+        # finished runs only (an interrupted one has a summary.json too, but no done.json)
+        [ -f "$c/summary.json" ] && [ -f "$c/done.json" ] || continue
         mkdir -p "$dst/$(basename "$c")"
         cp "$c/summary.json" "$dst/$(basename "$c")/"
         # a reference run's profiles, w study, histogram and thermo (small); its probe.csv and
