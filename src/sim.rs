@@ -2,7 +2,7 @@
 //! and the schedule.
 
 use crate::output::timing::Timers;
-use crate::scene::resolve::{Model, TangentialKind, resolve};
+use crate::scene::resolve::{Model, resolve};
 use crate::scene::schema::Scene;
 use crate::schedule::{self, Schedule};
 use crate::state::State;
@@ -66,7 +66,7 @@ impl Sim {
             .collect();
         // in id order (the intruder lattice's order), whatever the World's storage order
         tethers.sort_by_key(|t| t.id);
-        let history = model.law.tangential != TangentialKind::None;
+        let history = model.law.history();
         let lists = Lists::new(&model, history);
         let schedule = Schedule::for_scene(!tethers.is_empty());
         Sim {

@@ -1,5 +1,6 @@
 //! docs/scenes.md cannot drift from the schema: every field of every struct and enum
-//! variant of the schema (`src/scene/schema/`), and every field of the sweep file
+//! variant of the schema (`src/scene/schema/`, and the contact models' registration lines
+//! in `src/systems/contact/registry.rs`), and every field of the sweep file
 //! (`src/app/sweep/file.rs`), is named in it as `` `field` `` or inside a `Type(field, ...)`
 //! signature.
 
@@ -61,13 +62,30 @@ fn every_schema_field_is_in_docs_scenes_md() {
         .iter()
         .map(|p| std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display())))
         .collect();
-    let schema = fields(&all);
+    let mut schema = fields(&all);
+    // the contact models' fields, one registration line each: `Hertz { k_n } => file::Model,`
+    for line in read("src/systems/contact/registry.rs").lines() {
+        let t = line.trim();
+        if let (Some(a), Some(b)) = (t.find('{'), t.find("} =>"))
+            && a < b
+            && t[..a].trim().chars().all(|c| c.is_ascii_alphanumeric())
+        {
+            schema.extend(t[a + 1..b].split(',').map(|f| f.trim().to_string()));
+        }
+    }
     assert!(
         schema.len() > 60,
         "only {} schema fields found",
         schema.len()
     );
-    for must in ["lx", "k_n", "gamma_t", "histogram_bin_pa", "max_overlap_d"] {
+    for must in [
+        "lx",
+        "k_n",
+        "gamma_t",
+        "mu_r",
+        "histogram_bin_pa",
+        "max_overlap_d",
+    ] {
         assert!(
             schema.iter().any(|f| f == must),
             "{must} not found by the scan"

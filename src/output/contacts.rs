@@ -89,7 +89,7 @@ pub struct Entry {
 pub fn entries(sim: &Sim) -> Vec<Entry> {
     let (st, m) = (&sim.state, &sim.model);
     let tags = Tags::of(st);
-    let friction = m.law.tangential != crate::scene::resolve::TangentialKind::None;
+    let friction = m.law.history();
     let ns = m.ns();
     let mut out: Vec<Entry> = sim
         .forces

@@ -2,11 +2,11 @@
 //! dt/t_c, particle counts, an estimate of the settled height, memory and wall time.
 //! Used by the validation pass and by `granlift check`.
 
-use super::resolve::{LawSpec, Model, NormalKind, SpeciesProps, resolve};
+use super::resolve::{LawSpec, Model, SpeciesProps, resolve};
 use super::schema::Scene;
 use crate::systems::contact::kernel::pair_force;
 use crate::systems::contact::params::PairParams;
-use crate::systems::contact::traits::Law;
+use crate::systems::contact::traits::{Law, Normal};
 use crate::systems::contact::with_law;
 use glam::DVec3;
 
@@ -52,18 +52,12 @@ fn normal_force<L: Law>(p: &PairParams, delta: f64, ddelta: f64) -> f64 {
 /// (`law`, dispatched by [`with_law!`]). The reference values in
 /// `../shared/reference/contact_reference.json` are reproduced to ~2e-8 in e.
 pub fn binary_collision(law: &LawSpec, p: &PairParams, mstar: f64, v0: f64) -> Collision {
-    with_law!(*law, L => binary_collision_of::<L>(law, p, mstar, v0))
+    with_law!(*law, L => binary_collision_of::<L>(p, mstar, v0))
 }
 
-/// [`binary_collision`] for the law `L` (`law` gives its time scale).
-fn binary_collision_of<L: Law>(law: &LawSpec, p: &PairParams, mstar: f64, v0: f64) -> Collision {
-    let tau = match law.normal {
-        NormalKind::Hertz => {
-            let k = p.kn * p.inv_4rstar.sqrt();
-            (mstar / k).powf(0.4) * v0.powf(-0.2)
-        }
-        NormalKind::Hooke => (mstar / p.kn).sqrt(),
-    };
+/// [`binary_collision`] for the law `L`.
+fn binary_collision_of<L: Law>(p: &PairParams, mstar: f64, v0: f64) -> Collision {
+    let tau = <L::N as Normal>::time_scale(p, mstar, v0);
     let h = tau / 50000.0;
     let acc = |d: f64, dd: f64| -normal_force::<L>(p, d, dd) / mstar;
     let (mut d, mut dd, mut t, mut dmax) = (0.0f64, v0, 0.0f64, 0.0f64);
@@ -314,7 +308,7 @@ pub fn derive(scene: &Scene) -> Derived {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::resolve::{DampingKind, LawSpec, RollingKind, TangentialKind};
+    use crate::scene::resolve::{DampingKind, LawSpec, NormalKind, RollingKind, TangentialKind};
 
     #[test]
     fn table1_bed_bed_collision_matches_reference() {
@@ -324,7 +318,7 @@ mod tests {
         let law = LawSpec {
             normal: NormalKind::Hertz,
             damping: DampingKind::Eq8,
-            tangential: TangentialKind::None,
+            tangential: TangentialKind::Frictionless,
             sync: false,
             rolling: RollingKind::None,
         };

@@ -110,6 +110,28 @@ impl Range {
     }
 }
 
+/// The message for a value that must lie in `(0, hi]` (`None` when it does).
+pub fn positive_error(v: f64, what: &str, hi: f64, unit: &'static str) -> Option<String> {
+    let r = Range::positive(hi, unit);
+    (!r.contains(v)).then(|| {
+        format!(
+            "{what} must be a positive number, found {}; allowed: {r}",
+            Num(v)
+        )
+    })
+}
+
+/// The message for a value that must lie in `[0, hi]` (`None` when it does).
+pub fn non_negative_error(v: f64, what: &str, hi: f64, unit: &'static str) -> Option<String> {
+    let r = Range::non_negative(hi, unit);
+    (!r.contains(v)).then(|| {
+        format!(
+            "{what} must be zero or positive, found {}; allowed: {r}",
+            Num(v)
+        )
+    })
+}
+
 impl fmt::Display for Range {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(

@@ -5,9 +5,10 @@
 //! ([`crate::systems::contact::kernel`]) only sees [`PairParams`].
 
 use super::schema::*;
-pub use crate::systems::contact::law_spec::{DampingKind, LawSpec, NormalKind, TangentialKind};
+pub use crate::systems::contact::damping_restitution::beta_of_restitution;
+pub use crate::systems::contact::law_spec::LawSpec;
 use crate::systems::contact::params::PairParams;
-pub use crate::systems::contact::rolling::RollingKind;
+pub use crate::systems::contact::registry::{DampingKind, NormalKind, RollingKind, TangentialKind};
 use glam::DVec3;
 use std::f64::consts::PI;
 
@@ -109,12 +110,6 @@ pub fn gravity_vector(g: f64, theta_deg: f64) -> DVec3 {
     DVec3::new(g * t.sin(), -g * t.cos(), 0.0)
 }
 
-/// β = ln e / sqrt(ln² e + π²) (negative for e < 1).
-pub fn beta_of_restitution(e: f64) -> f64 {
-    let l = e.ln();
-    l / (l * l + PI * PI).sqrt()
-}
-
 /// The species list of a scene, with the intruder appended as species "intruder".
 pub fn species_table(scene: &Scene) -> (Vec<SpeciesProps>, Option<usize>) {
     let mut v: Vec<SpeciesProps> = scene
@@ -134,37 +129,15 @@ pub fn species_index(scene: &Scene, name: &str) -> Option<usize> {
     scene.species.iter().position(|s| s.name == name)
 }
 
-/// Contact parameters for a pair with effective radius `rstar` and mass `mstar`.
+/// Contact parameters for a pair with effective radius `rstar` and mass `mstar`: each slot's
+/// model mixes its own (`systems::contact::registry`).
 pub fn pair_params(c: &Contact, rstar: f64, mstar: f64) -> PairParams {
-    let kn = match c.normal {
-        NormalModel::Hertz { k_n } | NormalModel::Hooke { k_n } => k_n,
-    };
-    let cn = match (&c.damping, &c.normal) {
-        (DampingModel::Eq8 { gamma_n }, _) => gamma_n * mstar.sqrt(),
-        (DampingModel::Restitution { e }, NormalModel::Hertz { k_n }) => {
-            5f64.sqrt() * beta_of_restitution(*e).abs() * k_n.sqrt() * mstar.sqrt()
-        }
-        (DampingModel::Restitution { e }, NormalModel::Hooke { k_n }) => {
-            2.0 * beta_of_restitution(*e).abs() * (mstar * k_n).sqrt()
-        }
-        (DampingModel::Undamped, _) => 0.0,
-    };
-    let (kt, ct, mu) = match c.tangential {
-        TangentialModel::Eq9History { k_t, gamma_t, mu } => (k_t, gamma_t * mstar.sqrt(), mu),
-        TangentialModel::LinearHistory { k_t, eta_t, mu } => (k_t, eta_t, mu),
-        TangentialModel::Frictionless => (0.0, 0.0, 0.0),
-    };
-    PairParams {
+    let mut p = PairParams {
         inv_4rstar: if rstar.is_finite() {
             1.0 / (4.0 * rstar)
         } else {
             0.0
         },
-        kn,
-        cn,
-        kt,
-        ct,
-        mu,
         fn_min: if c.limit_force {
             0.0
         } else {
@@ -175,30 +148,20 @@ pub fn pair_params(c: &Contact, rstar: f64, mstar: f64) -> PairParams {
             .as_ref()
             .map(|r| r.mix(rstar, mstar))
             .unwrap_or_default(),
-    }
+        ..PairParams::default()
+    };
+    c.normal.mix(&mut p, rstar, mstar);
+    c.damping.mix(&c.normal, &mut p, rstar, mstar);
+    c.tangential.mix(&mut p, rstar, mstar);
+    p
 }
 
 /// The kernel choice of a contact block.
 pub fn law_spec(c: &Contact, integrator: Integrator) -> LawSpec {
-    let normal = match c.normal {
-        NormalModel::Hertz { .. } => NormalKind::Hertz,
-        NormalModel::Hooke { .. } => NormalKind::Hooke,
-    };
-    let damping = match (&c.damping, normal) {
-        (DampingModel::Eq8 { .. }, _) => DampingKind::Eq8,
-        (DampingModel::Restitution { .. }, NormalKind::Hertz) => DampingKind::Eq8,
-        (DampingModel::Restitution { .. }, NormalKind::Hooke) => DampingKind::Linear,
-        (DampingModel::Undamped, _) => DampingKind::None,
-    };
-    let tangential = match c.tangential {
-        TangentialModel::Eq9History { .. } => TangentialKind::Eq9,
-        TangentialModel::LinearHistory { .. } => TangentialKind::Linear,
-        TangentialModel::Frictionless => TangentialKind::None,
-    };
     LawSpec {
-        normal,
-        damping,
-        tangential,
+        normal: c.normal.kind(),
+        damping: c.damping.kind(),
+        tangential: c.tangential.kind(),
         sync: integrator == Integrator::Synchronized,
         rolling: c.rolling.as_ref().map(|r| r.kind()).unwrap_or_default(),
     }

@@ -9,6 +9,7 @@
 #
 #   sh docs/results/campaign25/run.sh BIN WORK              # the four sweeps, two lanes
 #   sh docs/results/campaign25/run.sh BIN WORK SWEEP...     # these sweeps, one lane of 2 threads
+#   THREADS=1 sh docs/results/campaign25/run.sh BIN WORK SWEEP...   # ... of 1 thread
 #
 # (e.g. `... BIN WORK lattice_d4 lattice_d2`, the lattice independence check.)
 # BIN: a granlift binary built from one named commit (recorded in every summary.json under
@@ -59,7 +60,7 @@ lane() {
 }
 
 if [ "$#" -gt 0 ]; then
-    THREADS=2
+    THREADS=${THREADS:-2}
     lane "$@" >> "$WORK/lane_$1.log" 2>&1
     exit
 fi

@@ -22,7 +22,6 @@ mod species;
 mod time;
 mod watchdog;
 
-pub use crate::systems::contact::rolling::RollingModel;
 pub use bed::*;
 pub use bodies::*;
 pub use contact::*;

@@ -54,17 +54,13 @@ impl Checker {
         hi: f64,
         unit: &'static str,
     ) -> bool {
-        let r = Range::positive(hi, unit);
-        if !r.contains(v) {
-            let v = Num(v);
-            self.err(
-                path,
-                format!("{what} must be a positive number, found {v}; allowed: {r}"),
-                None,
-            );
-            return false;
+        match positive_error(v, what, hi, unit) {
+            Some(m) => {
+                self.err(path, m, None);
+                false
+            }
+            None => true,
         }
-        true
     }
     pub(super) fn non_negative_max(
         &mut self,
@@ -74,17 +70,13 @@ impl Checker {
         hi: f64,
         unit: &'static str,
     ) -> bool {
-        let r = Range::non_negative(hi, unit);
-        if !r.contains(v) {
-            let v = Num(v);
-            self.err(
-                path,
-                format!("{what} must be zero or positive, found {v}; allowed: {r}"),
-                None,
-            );
-            return false;
+        match non_negative_error(v, what, hi, unit) {
+            Some(m) => {
+                self.err(path, m, None);
+                false
+            }
+            None => true,
         }
-        true
     }
     /// `v` must lie in `r`.
     pub(super) fn within(&mut self, path: &[&str], v: f64, what: &str, r: Range) -> bool {
@@ -174,19 +166,6 @@ pub(super) fn vector(
             x,
             &format!("component {i} of `{field}`"),
             Range::closed(-max, max, unit),
-        );
-    }
-}
-
-pub(super) fn check_mu(c: &mut Checker, mu: f64) {
-    if !Range::non_negative(MAX_MU, "").contains(mu) {
-        c.err(
-            &["contact", "tangential", "mu"],
-            format!(
-                "the friction coefficient μ must be ≥ 0, found {}; allowed: [0, {MAX_MU}]",
-                Num(mu)
-            ),
-            Some("use `tangential: Frictionless` for no friction".into()),
         );
     }
 }

@@ -3,7 +3,7 @@
 //! species named that exist), in the order of the schema; then a catch-all over every float
 //! of the scene, so that a field added later is at least finite.
 
-use super::checker::{Checker, check_angle, check_mu, vector};
+use super::checker::{Checker, check_angle, vector};
 use crate::scene::limits::*;
 use crate::scene::schema::*;
 
@@ -71,77 +71,25 @@ pub(super) fn check_basic(scene: &Scene, c: &mut Checker) {
             );
         }
     }
-    match scene.contact.normal {
-        NormalModel::Hertz { k_n } | NormalModel::Hooke { k_n } => {
-            c.positive_max(
-                &["contact", "normal", "k_n"],
-                k_n,
-                "the normal stiffness k_n [N/m]",
-                MAX_STIFFNESS,
-                "N/m",
-            );
-        }
-    }
-    match scene.contact.damping {
-        DampingModel::Eq8 { gamma_n } => {
-            c.non_negative_max(
-                &["contact", "damping", "gamma_n"],
-                gamma_n,
-                "the normal damping γ_n [(N/m)^(1/2)]",
-                MAX_DAMPING,
-                "(N/m)^(1/2)",
-            );
-        }
-        DampingModel::Restitution { e } => {
-            if !(e > 0.0 && e <= 1.0) {
-                c.err(&["contact", "damping", "e"], format!("the restitution e must be in (0, 1], found {}", Num(e)),
-                    Some("e = 1 is elastic; for no damping at all you may also write `damping: Undamped`".into()));
-            }
-        }
-        DampingModel::Undamped => {}
-    }
-    match scene.contact.tangential {
-        TangentialModel::Eq9History { k_t, gamma_t, mu } => {
-            c.non_negative_max(
-                &["contact", "tangential", "k_t"],
-                k_t,
-                "the tangential stiffness k_t [N/m]",
-                MAX_STIFFNESS,
-                "N/m",
-            );
-            c.non_negative_max(
-                &["contact", "tangential", "gamma_t"],
-                gamma_t,
-                "the tangential damping γ_t",
-                MAX_DAMPING,
-                "(N/m)^(1/2)",
-            );
-            check_mu(c, mu);
-        }
-        TangentialModel::LinearHistory { k_t, eta_t, mu } => {
-            c.non_negative_max(
-                &["contact", "tangential", "k_t"],
-                k_t,
-                "the tangential stiffness k_t [N/m]",
-                MAX_STIFFNESS,
-                "N/m",
-            );
-            c.non_negative_max(
-                &["contact", "tangential", "eta_t"],
-                eta_t,
-                "the tangential dashpot η_t [kg/s]",
-                MAX_DAMPING,
-                "kg/s",
-            );
-            check_mu(c, mu);
-        }
-        TangentialModel::Frictionless => {}
+    // each slot's model checks its own fields (`systems/contact/<slot>_<model>.rs`)
+    {
+        use crate::systems::contact::field_checks::SlotIssues;
+        let k = &scene.contact;
+        k.normal
+            .validate(&mut SlotIssues::new(&mut c.issues, "normal"));
+        k.damping
+            .validate(&mut SlotIssues::new(&mut c.issues, "damping"));
+        k.tangential
+            .validate(&mut SlotIssues::new(&mut c.issues, "tangential"));
     }
     if let Some(r) = &scene.contact.rolling {
         // the model's own checks (`systems/contact/rolling_*.rs`), then the combinations the
         // engine compiles rolling resistance for (`systems::contact::with_law!`)
-        r.validate(&mut c.issues);
-        if scene.contact.tangential == TangentialModel::Frictionless {
+        r.validate(&mut crate::systems::contact::field_checks::SlotIssues::new(
+            &mut c.issues,
+            "rolling",
+        ));
+        if !scene.contact.tangential.kind().history() {
             c.err(
                 &["contact", "rolling"],
                 "rolling resistance needs friction: a tangential model with history",

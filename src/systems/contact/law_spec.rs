@@ -1,41 +1,24 @@
 //! Which kernels a scene runs, resolved from its contact options by `scene::resolve`: the
-//! normal, damping, tangential and rolling models and the integrator's step, the keys of the
+//! model of each slot ([`super::registry`]) and the integrator's step, the keys of the
 //! dispatch [`super::with_law!`].
 
-use super::rolling::RollingKind;
-
-/// The elastic normal model, resolved.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum NormalKind {
-    Hertz,
-    Hooke,
-}
-
-/// The normal damping, resolved (`Restitution` becomes one of these).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum DampingKind {
-    /// γ sqrt(m*) (δ/4R*)^(1/4).
-    Eq8,
-    /// Constant dashpot.
-    Linear,
-    None,
-}
-
-/// The tangential model, resolved.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum TangentialKind {
-    Eq9,
-    Linear,
-    None,
-}
+use super::registry::{DampingKind, NormalKind, RollingKind, TangentialKind};
 
 /// Which kernel a scene runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct LawSpec {
     pub normal: NormalKind,
+    /// The damping model (its kernel also depends on the normal one: `Restitution`).
     pub damping: DampingKind,
     pub tangential: TangentialKind,
     pub sync: bool,
     /// Rolling resistance ([`RollingKind::None`] without).
     pub rolling: RollingKind,
+}
+
+impl LawSpec {
+    /// Whether contacts keep a tangential history (a friction model with history).
+    pub fn history(&self) -> bool {
+        self.tangential.history()
+    }
 }

@@ -10,11 +10,11 @@
 //!
 //! Each model is one file holding its scene schema (the fields of its variant below), its
 //! validation, its mixing into [`RollingParams`] and its kernel; it is registered by one line
-//! in the `register!` list at the end of this file, which generates the scene enum
-//! [`RollingModel`], the kind [`RollingKind`] and their dispatch.
+//! in [`super::registry`], which generates the scene enum `RollingModel`, the kind
+//! `RollingKind` and their dispatch `dispatch_rolling!`.
 
+use super::field_checks::SlotIssues;
 use super::params::RollingParams;
-use crate::scene::issue::Issue;
 use glam::DVec3;
 
 /// A rolling-resistance kernel (a zero-sized type, so the force loop is monomorphised).
@@ -50,38 +50,17 @@ impl Rolling for NoRolling {
 pub trait RollingSubModel {
     /// Its kernel.
     type Kernel: Rolling;
-    /// Push an error per bad field (paths below `contact.rolling`).
-    fn validate(&self, issues: &mut Vec<Issue>);
+    /// Push an error per bad field (at `contact.rolling.<field>`).
+    fn validate(&self, c: &mut SlotIssues);
     /// The parameters of a pair of effective radius `rstar` [m] and mass `mstar` [kg].
     fn mix(&self, rstar: f64, mstar: f64) -> RollingParams;
 }
 
-/// An error at `contact.rolling.<field>`.
-pub fn field_error(field: &str, message: String, help: Option<String>) -> Issue {
-    Issue {
-        severity: crate::scene::issue::Severity::Error,
-        path: vec!["contact".into(), "rolling".into(), field.into()],
-        message,
-        help,
-    }
-}
-
-/// `v` must be finite and ≥ 0 (an error at `contact.rolling.<field>` otherwise).
-pub fn check_non_negative(issues: &mut Vec<Issue>, field: &str, v: f64, what: &str) {
-    if !(v.is_finite() && v >= 0.0) {
-        issues.push(field_error(
-            field,
-            format!("{what} must be a finite number ≥ 0, found {v}"),
-            None,
-        ));
-    }
-}
-
 /// Generates, from one line per model (`Variant { fields } => file::Model,`, the model's
 /// struct in `systems/contact/file.rs`, with the same fields), the scene
-/// enum [`RollingModel`] (variant `Variant(field: value, ..)` in RON), [`RollingKind`], the
-/// validation, the mixing and the kernel dispatch [`dispatch_rolling!`].
-macro_rules! register {
+/// enum `RollingModel` (variant `Variant(field: value, ..)` in RON), `RollingKind`, the
+/// validation, the mixing and the kernel dispatch `dispatch_rolling!`.
+macro_rules! register_rolling {
     ($($(#[$doc:meta])* $v:ident { $($f:ident),* } => $file:ident :: $m:ident,)*) => {
         /// The rolling-resistance model of a scene (`contact.rolling`; none if absent).
         #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -106,15 +85,17 @@ macro_rules! register {
                 }
             }
             /// The model's errors, if any.
-            pub fn validate(&self, issues: &mut Vec<Issue>) {
+            pub fn validate(&self, c: &mut $crate::systems::contact::field_checks::SlotIssues) {
+                use $crate::systems::contact::rolling::RollingSubModel;
                 match *self {
                     $(RollingModel::$v { $($f),* } => {
-                        RollingSubModel::validate(&$crate::systems::contact::$file::$m { $($f),* }, issues)
+                        RollingSubModel::validate(&$crate::systems::contact::$file::$m { $($f),* }, c)
                     })*
                 }
             }
             /// The parameters of a pair of effective radius `rstar` and mass `mstar`.
-            pub fn mix(&self, rstar: f64, mstar: f64) -> RollingParams {
+            pub fn mix(&self, rstar: f64, mstar: f64) -> $crate::systems::contact::params::RollingParams {
+                use $crate::systems::contact::rolling::RollingSubModel;
                 match *self {
                     $(RollingModel::$v { $($f),* } => {
                         RollingSubModel::mix(&$crate::systems::contact::$file::$m { $($f),* }, rstar, mstar)
@@ -128,12 +109,12 @@ macro_rules! register {
         macro_rules! dispatch_rolling {
             ($kind:expr, $r:ident => $e:expr) => {
                 match $kind {
-                    RollingKind::None => {
-                        type $r = NoRolling;
+                    $crate::systems::contact::registry::RollingKind::None => {
+                        type $r = $crate::systems::contact::rolling::NoRolling;
                         $e
                     }
-                    $(RollingKind::$v => {
-                        type $r = <$crate::systems::contact::$file::$m as RollingSubModel>::Kernel;
+                    $($crate::systems::contact::registry::RollingKind::$v => {
+                        type $r = <$crate::systems::contact::$file::$m as $crate::systems::contact::rolling::RollingSubModel>::Kernel;
                         $e
                     })*
                 }
@@ -142,9 +123,4 @@ macro_rules! register {
         pub(crate) use dispatch_rolling;
     };
 }
-
-register! {
-    /// Constant torque (LIGGGHTS `rolling_friction cdt`): |τ| = μ_r R* |F_n| against the
-    /// rolling. `mu_r` [-].
-    ConstantTorque { mu_r } => rolling_constant_torque::ConstantTorque,
-}
+pub(crate) use register_rolling;

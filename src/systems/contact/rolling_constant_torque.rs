@@ -10,9 +10,9 @@
 //! moves the sphere back and forth by less than μ_r g dt² (the closed-form test shows it).
 //! Scene: `rolling: ConstantTorque(mu_r: 0.1)`.
 
+use super::field_checks::SlotIssues;
 use super::params::RollingParams;
-use super::rolling::{Rolling, RollingSubModel, check_non_negative};
-use crate::scene::issue::Issue;
+use super::rolling::{Rolling, RollingSubModel};
 use glam::DVec3;
 
 /// The scene's fields: `mu_r`, the coefficient of rolling friction [-].
@@ -27,13 +27,8 @@ pub struct ConstantTorqueKernel;
 
 impl RollingSubModel for ConstantTorque {
     type Kernel = ConstantTorqueKernel;
-    fn validate(&self, issues: &mut Vec<Issue>) {
-        check_non_negative(
-            issues,
-            "mu_r",
-            self.mu_r,
-            "the rolling friction coefficient μ_r",
-        );
+    fn validate(&self, c: &mut SlotIssues) {
+        c.non_negative("mu_r", self.mu_r, "the rolling friction coefficient μ_r");
     }
     fn mix(&self, rstar: f64, _mstar: f64) -> RollingParams {
         RollingParams {
@@ -78,12 +73,12 @@ mod tests {
     fn a_negative_or_non_finite_coefficient_is_an_error() {
         for mu_r in [-0.1, f64::NAN, f64::INFINITY] {
             let mut issues = vec![];
-            ConstantTorque { mu_r }.validate(&mut issues);
+            ConstantTorque { mu_r }.validate(&mut SlotIssues::new(&mut issues, "rolling"));
             assert_eq!(issues.len(), 1);
             assert_eq!(issues[0].path, ["contact", "rolling", "mu_r"]);
         }
         let mut issues = vec![];
-        ConstantTorque { mu_r: 0.0 }.validate(&mut issues);
+        ConstantTorque { mu_r: 0.0 }.validate(&mut SlotIssues::new(&mut issues, "rolling"));
         assert!(issues.is_empty());
     }
 }

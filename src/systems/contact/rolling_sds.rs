@@ -15,10 +15,10 @@
 //! checkpoint do not hold yet (`docs/architecture-contact.md`, "Spring-dashpot rolling").
 //! The kernel and its mixing are complete and tested here.
 
+use super::field_checks::SlotIssues;
 use super::kernel::rotate_into_plane;
 use super::params::RollingParams;
-use super::rolling::{Rolling, RollingSubModel, check_non_negative};
-use crate::scene::issue::Issue;
+use super::rolling::{Rolling, RollingSubModel};
 use glam::DVec3;
 
 /// The scene's fields: rolling stiffness `k_r` [N/m], dashpot `gamma_r` [kg/s], rolling
@@ -36,20 +36,10 @@ pub struct SdsKernel;
 
 impl RollingSubModel for Sds {
     type Kernel = SdsKernel;
-    fn validate(&self, issues: &mut Vec<Issue>) {
-        check_non_negative(issues, "k_r", self.k_r, "the rolling stiffness k_r [N/m]");
-        check_non_negative(
-            issues,
-            "gamma_r",
-            self.gamma_r,
-            "the rolling dashpot γ_r [kg/s]",
-        );
-        check_non_negative(
-            issues,
-            "mu_r",
-            self.mu_r,
-            "the rolling friction coefficient μ_r",
-        );
+    fn validate(&self, c: &mut SlotIssues) {
+        c.non_negative("k_r", self.k_r, "the rolling stiffness k_r [N/m]");
+        c.non_negative("gamma_r", self.gamma_r, "the rolling dashpot γ_r [kg/s]");
+        c.non_negative("mu_r", self.mu_r, "the rolling friction coefficient μ_r");
     }
     fn mix(&self, rstar: f64, _mstar: f64) -> RollingParams {
         RollingParams {
@@ -176,7 +166,7 @@ mod tests {
             gamma_r: f64::NAN,
             mu_r: 0.1,
         }
-        .validate(&mut issues);
+        .validate(&mut SlotIssues::new(&mut issues, "rolling"));
         let paths: Vec<_> = issues.iter().map(|i| i.path.join(".")).collect();
         assert_eq!(paths, ["contact.rolling.k_r", "contact.rolling.gamma_r"]);
     }

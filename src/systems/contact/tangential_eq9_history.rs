@@ -11,8 +11,45 @@
 //! (as LAMMPS' `pair_style granular`). The history update itself is in
 //! [`super::kernel`], shared by all history models.
 
+use super::field_checks::SlotIssues;
 use super::params::PairParams;
+use super::rolling::Rolling;
+use super::tangential::TangentialSubModel;
 use super::traits::Tangential;
+use crate::scene::limits::{MAX_DAMPING, MAX_STIFFNESS};
+
+/// The scene's fields, `tangential: Eq9History(k_t: .., gamma_t: .., mu: ..)`: k_t [N/m], γ_t [(N/m)^(1/2)], μ [-].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Eq9HistoryModel {
+    pub k_t: f64,
+    pub gamma_t: f64,
+    pub mu: f64,
+}
+
+impl TangentialSubModel for Eq9HistoryModel {
+    type Kernel = Eq9History;
+    fn validate(&self, c: &mut SlotIssues) {
+        c.non_negative_max(
+            "k_t",
+            self.k_t,
+            "the tangential stiffness k_t [N/m]",
+            MAX_STIFFNESS,
+            "N/m",
+        );
+        c.non_negative_max(
+            "gamma_t",
+            self.gamma_t,
+            "the tangential damping γ_t",
+            MAX_DAMPING,
+            "(N/m)^(1/2)",
+        );
+        c.mu(self.mu);
+    }
+    /// k_t, c_t = γ_t sqrt(m*), μ.
+    fn mix(&self, p: &mut PairParams, _rstar: f64, mstar: f64) {
+        (p.kt, p.ct, p.mu) = (self.k_t, self.gamma_t * mstar.sqrt(), self.mu);
+    }
+}
 
 /// Eq. (9) history spring and dashpot scaled with the normal overlap.
 #[derive(Debug, Clone, Copy)]
@@ -20,6 +57,7 @@ pub struct Eq9History;
 
 impl Tangential for Eq9History {
     const HISTORY: bool = true;
+    type Rolled<R: Rolling> = R;
     const NEEDS_S: bool = true;
     #[inline(always)]
     fn coefficients(p: &PairParams, s: f64, sqrt_s: f64) -> (f64, f64) {

@@ -1,5 +1,7 @@
-//! The contact slots (normal, damping, tangential here; rolling in [`super::rolling`]). Each model is a zero-sized type implementing one trait, so the
-//! force loop is monomorphised per scene and the models cost nothing at run time.
+//! The kernel traits of the contact slots (normal, damping, tangential here; rolling in
+//! [`super::rolling`]) and the law they make up. Each kernel is a zero-sized type
+//! implementing one trait, so the force loop is monomorphised per scene and the models cost
+//! nothing at run time.
 
 use super::params::PairParams;
 use super::rolling::{NoRolling, Rolling};
@@ -8,8 +10,14 @@ use super::rolling::{NoRolling, Rolling};
 pub trait Normal: Copy + Send + Sync + 'static {
     /// Whether the model needs s = sqrt(δ/(4R*)).
     const NEEDS_S: bool;
+    /// The damping kernel of `damping: Restitution(e)` with this spring: the dashpot form
+    /// whose binary collisions have the same restitution at every impact speed.
+    type RestitutionDamping: Damping;
     /// Elastic normal force magnitude [N] (positive = repulsive).
     fn elastic(p: &PairParams, delta: f64, s: f64) -> f64;
+    /// The time scale [s] of a collision of reduced mass `mstar` [kg] at impact speed `v0`
+    /// [m/s] (the step of `check`'s RK4 binary collision is this / 50,000).
+    fn time_scale(p: &PairParams, mstar: f64, v0: f64) -> f64;
 }
 
 /// Normal damping.
@@ -26,6 +34,11 @@ pub trait Tangential: Copy + Send + Sync + 'static {
     const HISTORY: bool;
     /// Whether the model needs s (and sqrt(s)).
     const NEEDS_S: bool;
+    /// The rolling kernel a law with this tangential model runs for the scene's rolling
+    /// kernel `R`: `R` for the models with history, [`NoRolling`] for the frictionless one
+    /// (validation refuses rolling resistance without friction; this keeps the dispatch
+    /// from compiling laws that cannot run).
+    type Rolled<R: Rolling>: Rolling;
     /// Effective (stiffness [N/m], dashpot [kg/s]) at this overlap.
     fn coefficients(p: &PairParams, s: f64, sqrt_s: f64) -> (f64, f64);
 }
