@@ -339,8 +339,7 @@ fn plot_folder(dir: &Path) -> Result<Vec<String>, String> {
 
 /// The pool (and so the step's thread team) for `threads` threads. The team's workers
 /// busy-wait between the passes of a step, so more threads than cores slows a run down
-/// (measured on 2 cores: 1.39e7 particle-steps/s with 2 threads, 1.0e7 with 3, 8.2e6 with 8):
-/// say so, but do what was asked.
+/// (the measurement: docs/performance.md, "Thread timing"): say so, but do what was asked.
 fn thread_pool(threads: usize) -> Result<rayon::ThreadPool, Failure> {
     let cores = cores();
     if threads > cores {
