@@ -104,14 +104,15 @@ impl Sim {
                 sim.state.glued.len()
             )));
         }
-        sim.restore(ck.state.clone(), ck, &ck.history);
+        sim.restore(ck.state.clone(), ck, &ck.history, &ck.roll_history);
         sim.sync_world();
         sim.timers.reset();
         Ok(sim)
     }
 
     /// Continue exactly where a checkpoint left off: its state, its neighbour lists (the
-    /// contact histories `history`, by id, and the list's build bookkeeping) and the spring
+    /// contact histories `history` and rolling displacements `roll`, by id, and the list's
+    /// build bookkeeping) and the spring
     /// force. Shared by [`Sim::from_checkpoint`] and a [`Sim::warm_start`] that inserts
     /// nothing, so that both resume bit for bit.
     fn restore(
@@ -119,6 +120,7 @@ impl Sim {
         st: State,
         ck: &crate::output::checkpoint::Checkpoint,
         history: &[(u32, u32, glam::DVec3)],
+        roll: &[(u32, u32, glam::DVec3)],
     ) {
         self.state = st;
         let c = ck.meta.common;
@@ -126,6 +128,7 @@ impl Sim {
             &self.state,
             &self.model,
             history,
+            roll,
             ck.meta.rebuilds,
             ck.meta.last_build_step,
             glam::DVec3::new(c[0], c[1], c[2]),
@@ -172,14 +175,16 @@ impl Sim {
             .copied()
             .zip(fresh_glued.iter().copied())
             .collect();
-        let mut history: Vec<(u32, u32, glam::DVec3)> = ck
-            .history
-            .iter()
-            .map(|&(o, p, h)| (o, map.get(&p).copied().unwrap_or(p), h))
-            .collect();
+        let remap = |v: &[(u32, u32, glam::DVec3)]| -> Vec<(u32, u32, glam::DVec3)> {
+            v.iter()
+                .map(|&(o, p, h)| (o, map.get(&p).copied().unwrap_or(p), h))
+                .collect()
+        };
+        let mut history = remap(&ck.history);
+        let mut roll = remap(&ck.roll_history);
         st.glued.id = fresh_glued;
         match missing.is_empty() {
-            true => sim.restore(st, ck, &history),
+            true => sim.restore(st, ck, &history, &roll),
             false => {
                 let sp = sim.model.intruder_species.unwrap_or(0);
                 let i = sim
@@ -204,9 +209,13 @@ impl Sim {
                 }
                 sim.inserted = Some(all);
                 sim.state = st;
-                // a fresh list from the new positions, the old contacts carried over by id
+                // a fresh list from the new positions, the old contacts carried over by id (a
+                // rolling displacement only where the insertion kept the pair's ξ)
+                let kept: std::collections::BTreeSet<(u32, u32)> =
+                    history.iter().map(|&(o, p, _)| (o, p)).collect();
+                roll.retain(|&(o, p, _)| kept.contains(&(o, p)));
                 sim.lists
-                    .rebuild_with_history(&mut sim.state, &sim.model, &history);
+                    .rebuild_with_histories(&mut sim.state, &sim.model, &history, &roll);
                 crate::schedule::prime(&mut sim);
             }
         }

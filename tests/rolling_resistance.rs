@@ -149,6 +149,13 @@ fn check_rejects_rolling_without_friction_or_with_a_bad_coefficient() {
             TABLE1.replace("mu: 0.5)", "mu: 0.5), rolling: ConstantTorque(mu: 0.1)"),
             "unknown field `mu`",
         ),
+        (
+            TABLE1.replace(
+                "mu: 0.5)",
+                "mu: 0.5), rolling: Sds(k_r: -1.0, gamma_r: 0.1, mu_r: 0.1)",
+            ),
+            "contact.rolling.k_r",
+        ),
     ];
     for (k, (contact, expect)) in cases.iter().enumerate() {
         let path = dir.join(format!("bad{k}.ron"));

@@ -84,6 +84,7 @@ fn scene_with(base: &Scene, s: Setting) -> Scene {
 
 fn checkpoint_of(sim: &mut Sim) -> Checkpoint {
     let history = sim.lists.export_history(&sim.state);
+    let roll_history = sim.lists.export_roll_history(&sim.state);
     Checkpoint {
         meta: CheckpointMeta {
             version: crate::output::checkpoint::VERSION,
@@ -93,6 +94,7 @@ fn checkpoint_of(sim: &mut Sim) -> Checkpoint {
             n_small: sim.state.n_small,
             n_glued: sim.state.glued.len(),
             n_history: history.len(),
+            n_roll_history: roll_history.len(),
             rebuilds: sim.lists.rebuilds,
             last_build_step: sim.lists.last_build_step,
             common: [0.0; 3],
@@ -105,6 +107,7 @@ fn checkpoint_of(sim: &mut Sim) -> Checkpoint {
         },
         state: sim.state.clone(),
         history,
+        roll_history,
         format: crate::output::checkpoint::VERSION,
     }
 }

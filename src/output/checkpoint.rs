@@ -5,7 +5,10 @@
 //! scene hash, list bookkeeping, output stream lengths, the runner's accumulators), then the
 //! arrays: mobile ids (u32), species (u8), x, v, ω, F, τ, x_ref (3 × f64 each), glued ids,
 //! species and centres, then the contact histories as (owner id u32, partner key u32,
-//! ξ 3 × f64), and last the 32-byte SHA-256 of every byte before it. The metadata stays at
+//! ξ 3 × f64), then as many rolling displacements ξ_r the same way (`n_roll_history`, zero
+//! and absent from the metadata without a rolling model with history, so that such a
+//! checkpoint has the same bytes as before it existed), and last the 32-byte SHA-256 of
+//! every byte before it. The metadata stays at
 //! byte 26 in every format, so a tool can read the step of a checkpoint without this code.
 //!
 //! Reading checks, in this order, and each failure is a [`CheckpointError`] naming the file,
@@ -31,6 +34,9 @@ use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
 const MAGIC: &[u8] = b"GRANLIFT-CKPT\n";
+
+/// A stored contact history: (owner id, partner key, value).
+pub type Entry = (u32, u32, DVec3);
 /// The format version this binary writes.
 pub const VERSION: u32 = 2;
 /// The format versions this binary reads.
@@ -51,6 +57,9 @@ pub struct CheckpointMeta {
     pub n_small: usize,
     pub n_glued: usize,
     pub n_history: usize,
+    /// Rolling displacements stored after the histories.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub n_roll_history: usize,
     pub rebuilds: u64,
     pub last_build_step: u64,
     /// The rebuild test's lagged common displacement [m].
@@ -78,6 +87,7 @@ pub struct Checkpoint {
     pub meta: CheckpointMeta,
     pub state: State,
     pub history: Vec<(u32, u32, DVec3)>,
+    pub roll_history: Vec<(u32, u32, DVec3)>,
     /// The format version it was read from (see the module's policy).
     pub format: u32,
 }
@@ -137,8 +147,18 @@ fn put_v3<'a>(out: &mut Vec<u8>, v: impl IntoIterator<Item = &'a DVec3>) {
     }
 }
 
-/// Serialise a checkpoint.
-pub fn encode(meta: &CheckpointMeta, st: &State, history: &[(u32, u32, DVec3)]) -> Vec<u8> {
+fn is_zero(n: &usize) -> bool {
+    *n == 0
+}
+
+/// Serialise a checkpoint with its contact histories (no rolling displacements: [`encode_all`]).
+pub fn encode(meta: &CheckpointMeta, st: &State, history: &[Entry]) -> Vec<u8> {
+    encode_all(meta, st, history, &[])
+}
+
+/// Serialise a checkpoint with its contact histories and rolling displacements (`roll`;
+/// `meta.n_roll_history` must count them).
+pub fn encode_all(meta: &CheckpointMeta, st: &State, history: &[Entry], roll: &[Entry]) -> Vec<u8> {
     let mut meta = meta.clone();
     meta.image = (0..st.n())
         .flat_map(|s| {
@@ -167,7 +187,7 @@ pub fn encode(meta: &CheckpointMeta, st: &State, history: &[(u32, u32, DVec3)]) 
     }
     out.extend_from_slice(&st.glued.species);
     put_v3(&mut out, &st.glued.x);
-    for (o, p, x) in history {
+    for (o, p, x) in history.iter().chain(roll) {
         out.extend_from_slice(&o.to_le_bytes());
         out.extend_from_slice(&p.to_le_bytes());
         put_v3(&mut out, std::slice::from_ref(x));
@@ -193,7 +213,7 @@ fn expected_len(version: u32, meta_len: usize, m: &CheckpointMeta) -> usize {
         + meta_len
         + m.n.saturating_mul(per_mobile)
         + m.n_glued.saturating_mul(per_glued)
-        + m.n_history.saturating_mul(per_history)
+        + (m.n_history.saturating_add(m.n_roll_history)).saturating_mul(per_history)
         + sum
 }
 
@@ -361,13 +381,13 @@ pub fn decode(
     let gid = r.u32s(ng)?;
     let gsp = r.take(ng)?.to_vec();
     let gx = r.v3s(ng)?;
-    let mut history = Vec::with_capacity(meta.n_history);
-    for _ in 0..meta.n_history {
-        let o = r.u32()?;
-        let p = r.u32()?;
-        let xi = DVec3::new(r.f64()?, r.f64()?, r.f64()?);
-        history.push((o, p, xi));
-    }
+    let mut entries = |n: usize| -> Result<Vec<Entry>, CheckpointError> {
+        (0..n)
+            .map(|_| Ok((r.u32()?, r.u32()?, DVec3::new(r.f64()?, r.f64()?, r.f64()?))))
+            .collect()
+    };
+    let history = entries(meta.n_history)?;
+    let roll_history = entries(meta.n_roll_history)?;
     if r.pos != bytes.len() {
         return Err(CheckpointError::Corrupt {
             path: path.into(),
@@ -410,6 +430,7 @@ pub fn decode(
         meta,
         state,
         history,
+        roll_history,
         format: version,
     })
 }
@@ -454,135 +475,5 @@ pub fn read_for(
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// A checkpoint written by granlift 0.1.0 before checksums (format 1), of the 20-particle
-    /// scene `tests/fixtures/checkpoint_format1.ron` after 200 steps.
-    const FORMAT1: &[u8] = include_bytes!("../../tests/fixtures/checkpoint_format1.bin");
-
-    fn radius(s: u8) -> f64 {
-        [0.0025, 0.005][s as usize % 2]
-    }
-
-    fn legacy() -> Checkpoint {
-        decode(FORMAT1, "v1.bin", &radius).expect("format 1 is read")
-    }
-
-    #[test]
-    fn format_1_is_read_and_named() {
-        let ck = legacy();
-        assert_eq!(ck.format, 1);
-        assert_eq!(format_of(FORMAT1), Some(1));
-        assert_eq!(format_name(1), "format 1 (no checksum)");
-        assert_eq!(
-            (ck.meta.step, ck.state.n(), ck.state.glued.len()),
-            (200, 20, 6)
-        );
-        // every position is a real one (the fixture's box is 0.03 m wide and the flow low)
-        assert!(ck.state.kin.iter().all(|k| k.x.is_finite() && k.x.y < 0.1));
-    }
-
-    #[test]
-    fn format_2_round_trips_and_ends_with_its_checksum() {
-        let ck = legacy();
-        let bytes = encode(&ck.meta, &ck.state, &ck.history);
-        assert_eq!(format_of(&bytes), Some(VERSION));
-        // format 2 is format 1 with the version changed and the SHA-256 appended: the same
-        // metadata offset and the same arrays (the metadata JSON itself is re-serialised)
-        let meta_len = |b: &[u8]| u64::from_le_bytes(b[18..26].try_into().unwrap()) as usize;
-        let (m2, m1) = (meta_len(&bytes), meta_len(FORMAT1));
-        assert_eq!(
-            &bytes[HEAD_LEN + m2..bytes.len() - SUM_LEN],
-            &FORMAT1[HEAD_LEN + m1..]
-        );
-        assert_eq!(
-            &bytes[bytes.len() - SUM_LEN..],
-            &sha256(&bytes[..bytes.len() - SUM_LEN])
-        );
-        let back = decode(&bytes, "v2.bin", &radius).unwrap();
-        assert_eq!(back.format, 2);
-        assert_eq!(back.state, ck.state);
-        assert_eq!(back.history, ck.history);
-        // the accumulators (a serde_json::Value) are compared apart; `encode` fills the
-        // image counts from the state (none crossed the box here: all zero)
-        let blank = |m: &CheckpointMeta| CheckpointMeta {
-            observers: serde_json::Value::Null,
-            image: vec![],
-            ..m.clone()
-        };
-        assert_eq!(blank(&back.meta), blank(&ck.meta));
-        assert_eq!(back.meta.image, vec![0; 2 * ck.state.n()]);
-        assert_eq!(
-            back.meta.observers["slab"]["samples"],
-            ck.meta.observers["slab"]["samples"]
-        );
-    }
-
-    #[test]
-    fn a_truncated_checkpoint_says_so_at_every_length() {
-        let ck = legacy();
-        let bytes = encode(&ck.meta, &ck.state, &ck.history);
-        for cut in [
-            0,
-            5,
-            14,
-            20,
-            30,
-            HEAD_LEN + 100,
-            bytes.len() / 2,
-            bytes.len() - 1,
-        ] {
-            let e = decode(&bytes[..cut], "t.bin", &radius).unwrap_err();
-            match (cut, &e) {
-                (
-                    _,
-                    CheckpointError::Truncated {
-                        found, expected, ..
-                    },
-                ) => {
-                    assert_eq!(*found, cut);
-                    assert!(*expected > cut, "{e}");
-                }
-                // the metadata itself cut in the middle is not JSON any more
-                (_, CheckpointError::Corrupt { .. }) if cut < HEAD_LEN + 1000 => {}
-                _ => panic!("cut at {cut}: {e}"),
-            }
-        }
-        // a format-1 file has no checksum, but its length is still checked
-        let e = decode(&FORMAT1[..FORMAT1.len() - 7], "t1.bin", &radius).unwrap_err();
-        assert!(matches!(e, CheckpointError::Truncated { .. }), "{e}");
-    }
-
-    #[test]
-    fn any_flipped_byte_is_caught() {
-        let ck = legacy();
-        let bytes = encode(&ck.meta, &ck.state, &ck.history);
-        for k in (MAGIC.len() + 4..bytes.len()).step_by(97) {
-            let mut b = bytes.clone();
-            b[k] ^= 0x10;
-            let e = decode(&b, "f.bin", &radius).unwrap_err();
-            assert!(
-                matches!(
-                    e,
-                    CheckpointError::Corrupt { .. } | CheckpointError::Truncated { .. }
-                ),
-                "byte {k}: {e}"
-            );
-        }
-    }
-
-    #[test]
-    fn an_unknown_version_is_refused_with_both_versions_named() {
-        let ck = legacy();
-        let mut bytes = encode(&ck.meta, &ck.state, &ck.history);
-        bytes[MAGIC.len()..MAGIC.len() + 4].copy_from_slice(&7u32.to_le_bytes());
-        let e = decode(&bytes, "v7.bin", &radius).unwrap_err().to_string();
-        assert!(
-            e.contains("format 7") && e.contains("formats 1 and 2"),
-            "{e}"
-        );
-        let e = decode(b"not a checkpoint at all", "x.bin", &radius).unwrap_err();
-        assert!(matches!(e, CheckpointError::Magic { .. }), "{e}");
-    }
-}
+#[path = "checkpoint_tests.rs"]
+mod tests;

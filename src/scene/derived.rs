@@ -31,7 +31,7 @@ pub struct Collision {
 /// and no tangential motion. No force for δ ≤ 0 (an RK4 stage may probe just past the
 /// separation): the kernel is called at δ = 0 there.
 fn normal_force<L: Law>(p: &PairParams, delta: f64, ddelta: f64) -> f64 {
-    let mut hist = DVec3::ZERO;
+    let (mut hist, mut rhist) = (DVec3::ZERO, DVec3::ZERO);
     let dv = DVec3::new(-ddelta, 0.0, 0.0);
     let o = pair_force::<L>(
         p,
@@ -42,6 +42,7 @@ fn normal_force<L: Law>(p: &PairParams, delta: f64, ddelta: f64) -> f64 {
         DVec3::ZERO,
         DVec3::ZERO,
         &mut hist,
+        &mut rhist,
         0.0,
     );
     o.fn_

@@ -12,6 +12,7 @@ impl Runner<'_> {
     pub(super) fn checkpoint(&mut self, wall_session: f64) -> Result<(), RunError> {
         let streams = self.streams.lengths().map_err(io("syncing outputs"))?;
         let history = self.sim.lists.export_history(&self.sim.state);
+        let roll = self.sim.lists.export_roll_history(&self.sim.state);
         let c = self.sim.lists.criterion_state();
         let mut obs = self.obs.clone();
         obs.wall_before += wall_session;
@@ -23,6 +24,7 @@ impl Runner<'_> {
             n_small: self.sim.state.n_small,
             n_glued: self.sim.state.glued.len(),
             n_history: history.len(),
+            n_roll_history: roll.len(),
             rebuilds: self.sim.lists.rebuilds,
             last_build_step: self.sim.lists.last_build_step,
             common: [c.x, c.y, c.z],
@@ -33,7 +35,7 @@ impl Runner<'_> {
             wall_s: obs.wall_before,
             image: Vec::new(),
         };
-        let bytes = checkpoint::encode(&meta, &self.sim.state, &history);
+        let bytes = checkpoint::encode_all(&meta, &self.sim.state, &history, &roll);
         write_atomic(&self.opts.out.join("checkpoint.bin"), &bytes)
             .map_err(io("writing checkpoint"))?;
         self.write_observations()

@@ -2,7 +2,10 @@
 //! particle id before a build and put onto the new lists after it (the small–small rows
 //! carry theirs by slot through the re-sort instead, [`super::history_carry`], unless the
 //! particles changed), exported as (owner id, partner key, ξ) for a checkpoint and restored
-//! from one (partner keys as in [`super::history_stash`]).
+//! from one (partner keys as in [`super::history_stash`]). The rolling displacements of a
+//! rolling model with history are a second column (`ss_rhist`, `extra_rhist`, `wall_rhist`)
+//! with its own stash, handled the same way except that they keep their sign when a pair is
+//! seen from its other side (v_r is the same from both).
 
 use super::history_stash::{self, WALL_KEY};
 use super::pair_list::{J_MASK, SsList};
@@ -17,6 +20,7 @@ impl Lists {
     /// in parallel, into one buffer per thread, concatenated in row order).
     pub(super) fn stash_histories(&mut self, st: &State, rows: bool) {
         self.stash.clear();
+        self.stash_roll(st, rows);
         if !self.history || !self.built {
             return;
         }
@@ -36,7 +40,9 @@ impl Lists {
             let part = unsafe { &mut pp.slice(tid, tid + 1)[0] };
             part.clear();
             for i in team::share(tid, m, rows) {
-                row_histories(ss, st, i, |a, b, h| history_stash::push_pair(part, a, b, h));
+                row_histories(ss, &ss.hist, st, i, |a, b, h| {
+                    history_stash::push_pair(part, a, b, h)
+                });
             }
         };
         team::run_if(nt > 1, &collect);
@@ -45,18 +51,64 @@ impl Lists {
         }
         // moved out and back (no allocation) so that the lists can be read meanwhile
         let mut stash = std::mem::take(&mut self.stash);
-        side_histories(self, st, |a, b, h, mobile| {
-            if mobile {
-                stash.push_pair(a, b, h)
-            } else {
-                stash.push(a, b, h)
-            }
-        });
+        side_histories(
+            self,
+            &self.extra_hist,
+            &self.wall_hist,
+            st,
+            |a, b, h, mobile| {
+                if mobile {
+                    stash.push_pair(a, b, h)
+                } else {
+                    stash.push(a, b, h)
+                }
+            },
+        );
         self.stash = stash;
+    }
+
+    /// The rolling column's part of [`Self::stash_histories`] (serial: only scenes with a
+    /// rolling model with history have one).
+    fn stash_roll(&mut self, st: &State, rows: bool) {
+        self.rstash.clear();
+        if !self.roll_history || !self.built {
+            return;
+        }
+        let mut rs = std::mem::take(&mut self.rstash);
+        let rows = if rows {
+            st.n_small.min(self.ss.start.len().saturating_sub(1))
+        } else {
+            0
+        };
+        for i in 0..rows {
+            row_histories(&self.ss, &self.ss_rhist, st, i, |a, b, h| {
+                rs.push_pair_same(a, b, h)
+            });
+        }
+        side_histories(
+            self,
+            &self.extra_rhist,
+            &self.wall_rhist,
+            st,
+            |a, b, h, mobile| {
+                if mobile {
+                    rs.push_pair_same(a, b, h)
+                } else {
+                    rs.push(a, b, h)
+                }
+            },
+        );
+        self.rstash = rs;
     }
 
     /// Put stashed histories onto the new lists (onto the small–small rows too when `rows`).
     pub(super) fn restore_histories(&mut self, st: &State, rows: bool) {
+        self.restore_xi(st, rows);
+        self.restore_roll(st, rows);
+    }
+
+    /// The tangential column's part of [`Self::restore_histories`].
+    fn restore_xi(&mut self, st: &State, rows: bool) {
         self.extra_hist.clear();
         self.wall_hist.clear();
         if !self.history {
@@ -88,17 +140,44 @@ impl Lists {
         if rows {
             team::run_if(team::worth(ns), &look);
         }
-        for (e, h) in self.extra.iter().zip(self.extra_hist.iter_mut()) {
-            let partner = if e.glued {
-                st.glued.id[e.b as usize]
-            } else {
-                st.id[e.b as usize]
-            };
-            *h = self.stash.get(st.id[e.a as usize], partner);
+        side_lookup(
+            &self.stash,
+            &self.extra,
+            &self.walls,
+            &mut self.extra_hist,
+            &mut self.wall_hist,
+            st,
+        );
+    }
+
+    /// The rolling column's part of [`Self::restore_histories`] (serial).
+    fn restore_roll(&mut self, st: &State, rows: bool) {
+        let n = if self.roll_history { 1 } else { 0 };
+        self.extra_rhist.clear();
+        self.wall_rhist.clear();
+        self.extra_rhist.resize(n * self.extra.len(), DVec3::ZERO);
+        self.wall_rhist.resize(n * self.walls.len(), DVec3::ZERO);
+        if !self.roll_history || self.rstash.is_empty() {
+            return;
         }
-        for (w, h) in self.walls.iter().zip(self.wall_hist.iter_mut()) {
-            *h = self.stash.get(st.id[w.a as usize], WALL_KEY - w.wall);
+        self.rstash.finish(st.slot_of_id.len());
+        if rows {
+            let (ss, col) = (&self.ss, &mut self.ss_rhist);
+            for i in 0..st.n_small {
+                for p in ss.start[i] as usize..ss.start[i + 1] as usize {
+                    let j = (ss.nbr[p] & J_MASK) as usize;
+                    col[p] = self.rstash.get(st.id[i], st.id[j]);
+                }
+            }
         }
+        side_lookup(
+            &self.rstash,
+            &self.extra,
+            &self.walls,
+            &mut self.extra_rhist,
+            &mut self.wall_rhist,
+            st,
+        );
     }
 
     /// Every non-zero contact history as (owner id, partner key, ξ) — the state part of the
@@ -109,20 +188,47 @@ impl Lists {
             return out;
         }
         for i in 0..st.n_small {
-            row_histories(&self.ss, st, i, |a, b, h| out.push((a, b, h)));
+            row_histories(&self.ss, &self.ss.hist, st, i, |a, b, h| {
+                out.push((a, b, h))
+            });
         }
-        side_histories(self, st, |a, b, h, _| out.push((a, b, h)));
+        side_histories(self, &self.extra_hist, &self.wall_hist, st, |a, b, h, _| {
+            out.push((a, b, h))
+        });
+        out
+    }
+
+    /// Every non-zero rolling displacement as (owner id, partner key, ξ_r), for checkpoints
+    /// (empty unless the law keeps one).
+    pub fn export_roll_history(&mut self, st: &State) -> Vec<(u32, u32, DVec3)> {
+        let mut out = Vec::new();
+        if !self.roll_history || !self.built {
+            return out;
+        }
+        for i in 0..st.n_small {
+            row_histories(&self.ss, &self.ss_rhist, st, i, |a, b, h| {
+                out.push((a, b, h))
+            });
+        }
+        side_histories(
+            self,
+            &self.extra_rhist,
+            &self.wall_rhist,
+            st,
+            |a, b, h, _| out.push((a, b, h)),
+        );
         out
     }
 
     /// Rebuild the lists from `st.x_ref` exactly as they were, then put the exported
-    /// histories back (checkpoint restore).
+    /// histories (ξ, and ξ_r in `roll`) back (checkpoint restore).
     #[allow(clippy::too_many_arguments)]
     pub fn restore(
         &mut self,
         st: &State,
         model: &Model,
         history: &[(u32, u32, DVec3)],
+        roll: &[(u32, u32, DVec3)],
         rebuilds: u64,
         last_build_step: u64,
         common: DVec3,
@@ -135,28 +241,46 @@ impl Lists {
         for &(o, p, h) in history {
             self.stash.push(o, p, h);
         }
+        self.rstash.clear();
+        for &(o, p, h) in roll {
+            self.rstash.push(o, p, h);
+        }
         self.restore_histories(st, true);
         self.rebuilds = rebuilds;
         self.last_build_step = last_build_step;
     }
 }
 
-/// The non-zero histories of row `i` of the small–small list, in list order, as
-/// f(owner id, partner id, ξ): what a stash and a checkpoint both read.
+/// The non-zero histories of row `i` of the small–small list in the column `col` (ξ or
+/// ξ_r), in list order, as f(owner id, partner id, value): what a stash and a checkpoint
+/// both read.
 #[inline]
-fn row_histories(ss: &SsList, st: &State, i: usize, mut f: impl FnMut(u32, u32, DVec3)) {
+fn row_histories(
+    ss: &SsList,
+    col: &[DVec3],
+    st: &State,
+    i: usize,
+    mut f: impl FnMut(u32, u32, DVec3),
+) {
     for p in ss.start[i] as usize..ss.start[i + 1] as usize {
-        let h = ss.hist[p];
+        let h = col[p];
         if h != DVec3::ZERO {
             f(st.id[i], st.id[(ss.nbr[p] & J_MASK) as usize], h);
         }
     }
 }
 
-/// The non-zero histories of the glued/large pairs, then of the wall pairs, in list order, as
-/// f(owner id, partner key, ξ, both mobile) (partner keys as in [`super::history_stash`]).
-fn side_histories(l: &Lists, st: &State, mut f: impl FnMut(u32, u32, DVec3, bool)) {
-    for (e, &h) in l.extra.iter().zip(&l.extra_hist) {
+/// The non-zero histories of the glued/large pairs (column `extra`), then of the wall pairs
+/// (`walls`), in list order, as f(owner id, partner key, value, both mobile) (partner keys as
+/// in [`super::history_stash`]).
+fn side_histories(
+    l: &Lists,
+    extra: &[DVec3],
+    walls: &[DVec3],
+    st: &State,
+    mut f: impl FnMut(u32, u32, DVec3, bool),
+) {
+    for (e, &h) in l.extra.iter().zip(extra) {
         if h != DVec3::ZERO {
             if e.glued {
                 f(st.id[e.a as usize], st.glued.id[e.b as usize], h, false);
@@ -165,9 +289,32 @@ fn side_histories(l: &Lists, st: &State, mut f: impl FnMut(u32, u32, DVec3, bool
             }
         }
     }
-    for (w, &h) in l.walls.iter().zip(&l.wall_hist) {
+    for (w, &h) in l.walls.iter().zip(walls) {
         if h != DVec3::ZERO {
             f(st.id[w.a as usize], WALL_KEY - w.wall, h, false);
         }
+    }
+}
+
+/// Look the glued/large pairs' and the wall pairs' histories up in `stash` (finished) into
+/// the columns `extra_col` and `wall_col` (sized to the pairs).
+fn side_lookup(
+    stash: &history_stash::HistoryStash,
+    extra: &[super::large::ExtraPair],
+    walls: &[super::large::WallPair],
+    extra_col: &mut [DVec3],
+    wall_col: &mut [DVec3],
+    st: &State,
+) {
+    for (e, h) in extra.iter().zip(extra_col.iter_mut()) {
+        let partner = if e.glued {
+            st.glued.id[e.b as usize]
+        } else {
+            st.id[e.b as usize]
+        };
+        *h = stash.get(st.id[e.a as usize], partner);
+    }
+    for (w, h) in walls.iter().zip(wall_col.iter_mut()) {
+        *h = stash.get(st.id[w.a as usize], WALL_KEY - w.wall);
     }
 }

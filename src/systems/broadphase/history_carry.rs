@@ -29,6 +29,8 @@ pub struct PrevRows {
     pub nbr: Vec<u32>,
     /// ξ per old entry.
     pub hist: Vec<DVec3>,
+    /// ξ_r per old entry (empty without a rolling history).
+    pub rhist: Vec<DVec3>,
     /// New slot of each old slot.
     inv: Vec<u32>,
 }
@@ -52,17 +54,21 @@ fn find(start: &[u32], nbr: &[u32], i: usize, j: u32) -> Option<usize> {
 
 /// Put every non-zero ξ of `prev` onto the new rows (`start`, `nbr`, in new slots) into
 /// `hist`, which holds zeros; `perm[k]` is the old slot of new slot k. On the step's team
-/// when `parallel`.
+/// when `parallel`. With a rolling history (`rhist` as long as `hist`, zeros; `prev.rhist`
+/// the old one) ξ_r goes along, with its sign kept when the pair is stored the other way.
 pub fn carry(
     prev: &mut PrevRows,
     perm: &[u32],
     start: &[u32],
     nbr: &[u32],
     hist: &mut [DVec3],
+    rhist: &mut [DVec3],
     parallel: bool,
 ) {
     let n = perm.len();
     assert!(prev.holds(n) && start.len() == n + 1 && hist.len() == nbr.len());
+    let roll = !rhist.is_empty();
+    assert!(!roll || (rhist.len() == hist.len() && prev.rhist.len() == prev.hist.len()));
     prev.inv.resize(n, 0);
     let ip = SharedMut::new(&mut prev.inv);
     let invert = |tid: usize, m: usize| {
@@ -76,19 +82,25 @@ pub fn carry(
     };
     team::run_if(parallel, &invert);
     let (old, inv) = (&*prev, &prev.inv);
-    let hp = SharedMut::new(hist);
+    let (hp, rp) = (SharedMut::new(hist), SharedMut::new(rhist));
     let place = |tid: usize, m: usize| {
         for a in team::share(tid, m, n) {
             for p in old.start[a] as usize..old.start[a + 1] as usize {
                 let h = old.hist[p];
-                if h == DVec3::ZERO {
+                let rh = if roll { old.rhist[p] } else { DVec3::ZERO };
+                if h == DVec3::ZERO && rh == DVec3::ZERO {
                     continue;
                 }
                 let (na, nb) = (inv[a], inv[(old.nbr[p] & J_MASK) as usize]);
                 let put = |q: usize, v: DVec3| {
-                    // SAFETY: q < hist.len() (an entry of the new rows); each pair is in the
-                    // new list at most once (module doc), so q is written once.
-                    unsafe { hp.slice(q, q + 1)[0] = v }
+                    // SAFETY: q < hist.len() = rhist.len() (an entry of the new rows); each
+                    // pair is in the new list at most once (module doc), so q is written once.
+                    unsafe {
+                        hp.slice(q, q + 1)[0] = v;
+                        if roll {
+                            rp.slice(q, q + 1)[0] = rh;
+                        }
+                    }
                 };
                 if let Some(q) = find(start, nbr, na as usize, nb) {
                     put(q, h);
@@ -135,15 +147,21 @@ mod tests {
         // list; old (0,2) = new (2,3) in row 3
         let (ns, nn) = rows(&[&[], &[0], &[0], &[2]]);
         for threads in [1, 2, 3] {
+            // the rolling column goes along, its sign kept where the pair is turned round
+            let (ra, rb, rc) = (a * 3.0 + DVec3::Z, b * 5.0, c * 7.0);
             let mut prev = PrevRows {
                 start: start.clone(),
                 nbr: nbr.clone(),
                 hist: vec![a, DVec3::ZERO, b, c],
+                rhist: vec![ra, DVec3::ZERO, rb, rc],
                 inv: vec![],
             };
             let mut hist = vec![DVec3::ZERO; nn.len()];
-            team::pool(threads).install(|| carry(&mut prev, &perm, &ns, &nn, &mut hist, true));
+            let mut rhist = vec![DVec3::ZERO; nn.len()];
+            team::pool(threads)
+                .install(|| carry(&mut prev, &perm, &ns, &nn, &mut hist, &mut rhist, true));
             assert_eq!(hist, vec![-b, a, DVec3::ZERO], "{threads} threads");
+            assert_eq!(rhist, vec![rb, ra, DVec3::ZERO], "{threads} threads");
         }
     }
 }

@@ -52,6 +52,14 @@ impl HistoryStash {
         push_pair(&mut self.raw, a, b, xi);
     }
 
+    /// Stash a mobile–mobile history that is the same from both sides (the rolling
+    /// displacement) under both ids.
+    #[inline]
+    pub fn push_pair_same(&mut self, a: u32, b: u32, v: DVec3) {
+        self.raw.push((a, b, v));
+        self.raw.push((b, a, v));
+    }
+
     /// Append entries collected elsewhere (with [`push_pair`]), in their order.
     pub fn extend(&mut self, entries: &[(u32, u32, DVec3)]) {
         self.raw.extend_from_slice(entries);

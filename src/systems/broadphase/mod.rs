@@ -56,6 +56,11 @@ pub struct Lists {
     /// spheres (by particle), then those of the large spheres ([`large::build_extra`]).
     pub extra: Vec<ExtraPair>,
     pub extra_hist: Vec<DVec3>,
+    /// The rolling displacements ξ_r of a rolling model with history, one column per list
+    /// beside ξ (`ss.hist`, `extra_hist`, `wall_hist`; empty without such a model).
+    pub ss_rhist: Vec<DVec3>,
+    pub extra_rhist: Vec<DVec3>,
+    pub wall_rhist: Vec<DVec3>,
     /// Per force block (blocks + 1): where its particles' glued pairs start in `extra`; the
     /// last is where the large spheres' pairs start.
     pub glued_start: Vec<u32>,
@@ -73,6 +78,8 @@ pub struct Lists {
     pub skin: f64,
     pub block: usize,
     pub history: bool,
+    /// Whether the law keeps a rolling history too (the `*_rhist` columns).
+    pub roll_history: bool,
     /// Prefetch in the contact scan: `None` decides by the particles per thread
     /// ([`crate::systems::prefetch::wanted`]); results are the same either way.
     pub prefetch: Option<bool>,
@@ -100,6 +107,8 @@ pub struct Lists {
     /// Time step [s].
     dt: f64,
     stash: HistoryStash,
+    /// The rolling column's stash (empty without a rolling history).
+    rstash: HistoryStash,
     perm: Vec<u32>,
     counts: Vec<u32>,
     scratch: PermuteScratch,
@@ -127,6 +136,7 @@ impl Lists {
             skin: model.skin,
             block: model.block,
             history,
+            roll_history: history && model.law.roll_history(),
             margin: 2.0 * model.d_ref,
             dt: model.dt,
             ..Default::default()

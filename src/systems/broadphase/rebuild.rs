@@ -27,6 +27,7 @@ impl Lists {
         self.stash_histories(st, !by_slot);
         if by_slot {
             self.ss.swap_rows(&mut self.prev);
+            std::mem::swap(&mut self.ss_rhist, &mut self.prev.rhist);
         }
         st.wrap_centres(model.lx, model.lz);
         self.build_from_current(st, model);
@@ -38,6 +39,7 @@ impl Lists {
                 &ss.start,
                 &ss.nbr,
                 &mut ss.hist,
+                &mut self.ss_rhist,
                 team::worth(ns),
             );
         }
@@ -45,24 +47,46 @@ impl Lists {
     }
 
     /// Rebuild from the current positions (any order) with the given exported histories
-    /// (owner id, partner key, ξ), e.g. after particles were added or moved.
+    /// (owner id, partner key, ξ), e.g. after particles were added or moved (no rolling
+    /// displacements: [`Self::rebuild_with_histories`]).
     pub fn rebuild_with_history(
         &mut self,
         st: &mut State,
         model: &Model,
         history: &[(u32, u32, DVec3)],
     ) {
+        self.rebuild_with_histories(st, model, history, &[]);
+    }
+
+    /// [`Self::rebuild_with_history`] with the rolling displacements ξ_r (`roll`, same
+    /// keys) too.
+    pub fn rebuild_with_histories(
+        &mut self,
+        st: &mut State,
+        model: &Model,
+        history: &[(u32, u32, DVec3)],
+        roll: &[(u32, u32, DVec3)],
+    ) {
         st.wrap_centres(model.lx, model.lz);
         self.build_from_current(st, model);
         self.stash.clear();
+        self.rstash.clear();
         if self.history {
             let n_mobile_ids = st.slot_of_id.len() as u32;
+            let mobile = |p: u32| p < n_mobile_ids && st.slot_of_id[p as usize] != u32::MAX;
             for &(o, p, h) in history {
                 // mobile partners are looked up from either side
-                if p < n_mobile_ids && st.slot_of_id[p as usize] != u32::MAX {
+                if mobile(p) {
                     self.stash.push_pair(o, p, h);
                 } else {
                     self.stash.push(o, p, h);
+                }
+            }
+            for &(o, p, h) in roll.iter().filter(|_| self.roll_history) {
+                if mobile(p) {
+                    self.rstash.push_pair_same(o, p, h);
+                } else {
+                    self.rstash.push(o, p, h);
                 }
             }
         }
@@ -144,6 +168,16 @@ impl Lists {
         if self.history {
             self.extra_hist.resize(self.extra.len(), DVec3::ZERO);
             self.wall_hist.resize(self.walls.len(), DVec3::ZERO);
+        }
+        // the rolling column, zeros (the small–small one as long as ξ's)
+        let nr = usize::from(self.roll_history);
+        for (col, len) in [
+            (&mut self.ss_rhist, self.ss.hist.len()),
+            (&mut self.extra_rhist, self.extra.len()),
+            (&mut self.wall_rhist, self.walls.len()),
+        ] {
+            col.clear();
+            col.resize(nr * len, DVec3::ZERO);
         }
         super::pieces::plan(
             &self.ss.block_start,

@@ -54,7 +54,8 @@ pub fn rotate_into_plane(xi: DVec3, n: DVec3) -> DVec3 {
 ///
 /// `r` = x_i − x_j, `dist` = |r| (> 0), `delta` = R_i + R_j − dist (> 0), `dv` = v_i − v_j,
 /// `rw` = R_i ω_i + R_j ω_j, `dw` = ω_i − ω_j (read only by laws with rolling resistance),
-/// `hist` the pair's ξ (ignored by laws without history).
+/// `hist` the pair's ξ (ignored by laws without history), `rhist` its rolling displacement
+/// ξ_r (read and written only by a rolling model with history).
 ///
 /// Written without data-dependent branches (selects only) so that the batched caller
 /// vectorises it over contacts; every lane performs the same IEEE operations as a scalar
@@ -70,6 +71,7 @@ pub fn pair_force<L: Law>(
     rw: DVec3,
     dw: DVec3,
     hist: &mut DVec3,
+    rhist: &mut DVec3,
     dt: f64,
 ) -> PairOut {
     let n = r * (1.0 / dist);
@@ -121,10 +123,7 @@ pub fn pair_force<L: Law>(
     if <L::R as Rolling>::ON {
         // v_r = R* (ω_i − ω_j) × n; τ_i = R* n × F_r (`super::rolling`)
         let vr = dw.cross(n) * p.roll.rstar;
-        // the registered rolling models keep no history (the lists hold none for them yet:
-        // `rolling_sds.rs`), so the model sees a zero one each step
-        let mut rhist = DVec3::ZERO;
-        let fr = <L::R as Rolling>::force(&p.roll, n, fn_.abs(), vr, &mut rhist, dt);
+        let fr = <L::R as Rolling>::force(&p.roll, n, fn_.abs(), vr, rhist, dt);
         tr = n.cross(fr) * p.roll.rstar;
     }
     PairOut { f, c, tr, fn_ }
@@ -167,6 +166,7 @@ mod tests {
             DVec3::ZERO,
             DVec3::ZERO,
             &mut h,
+            &mut DVec3::new(0.0, 0.0, 0.0),
             1e-5,
         );
         let expect = 6.41e4 * (delta / 0.005f64).sqrt() * delta;
@@ -190,6 +190,7 @@ mod tests {
             DVec3::ZERO,
             DVec3::ZERO,
             &mut h,
+            &mut DVec3::new(0.0, 0.0, 0.0),
             1e-5,
         );
         let ft = (o.f - DVec3::X * o.fn_).length();

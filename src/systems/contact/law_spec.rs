@@ -21,4 +21,9 @@ impl LawSpec {
     pub fn history(&self) -> bool {
         self.tangential.history()
     }
+
+    /// Whether contacts keep a rolling history too (a rolling model with one).
+    pub fn roll_history(&self) -> bool {
+        self.rolling.history()
+    }
 }

@@ -45,4 +45,8 @@ register_rolling! {
     /// Constant torque (LIGGGHTS `rolling_friction cdt`): |τ| = μ_r R* |F_n| against the
     /// rolling. `mu_r` [-].
     ConstantTorque { mu_r } => rolling_constant_torque::ConstantTorque,
+    /// Elastic-plastic spring-dashpot (LAMMPS `rolling sds`, LIGGGHTS `epsd`): F_r =
+    /// −k_r ξ_r − γ_r v_r, |F_r| ≤ μ_r |F_n|, ξ_r the accumulated rolling displacement.
+    /// `k_r` [N/m], `gamma_r` [kg/s], `mu_r` [-].
+    Sds { k_r, gamma_r, mu_r } => rolling_sds::Sds,
 }

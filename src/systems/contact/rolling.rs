@@ -21,6 +21,11 @@ use glam::DVec3;
 pub trait Rolling: Copy + Send + Sync + 'static {
     /// Whether the law has a rolling torque at all (false: none is computed or added).
     const ON: bool;
+    /// Whether the model keeps a rolling displacement per contact (the lists then hold a
+    /// second history beside the tangential one, carried, stashed and checkpointed with
+    /// it; unlike ξ it does not change sign when the pair is stored the other way round,
+    /// since v_r = R* (ω_i − ω_j) × n is the same from either side).
+    const HISTORY: bool;
     /// The rolling force F_r [N] from the pair's parameters, the normal n, |F_n| [N] (the
     /// total normal force), the rolling velocity v_r [m/s] and dt [s]; `hist` is the model's
     /// history (the accumulated rolling displacement [m]; untouched by a model without one).
@@ -40,6 +45,7 @@ pub struct NoRolling;
 
 impl Rolling for NoRolling {
     const ON: bool = false;
+    const HISTORY: bool = false;
     #[inline(always)]
     fn force(_: &RollingParams, _: DVec3, _: f64, _: DVec3, _: &mut DVec3, _: f64) -> DVec3 {
         DVec3::ZERO
@@ -100,6 +106,17 @@ macro_rules! register_rolling {
                     $(RollingModel::$v { $($f),* } => {
                         RollingSubModel::mix(&$crate::systems::contact::$file::$m { $($f),* }, rstar, mstar)
                     })*
+                }
+            }
+        }
+
+        impl RollingKind {
+            /// Whether the kernel keeps a rolling history per contact.
+            pub fn history(self) -> bool {
+                use $crate::systems::contact::rolling::{Rolling, RollingSubModel};
+                match self {
+                    RollingKind::None => false,
+                    $(RollingKind::$v => <<$crate::systems::contact::$file::$m as RollingSubModel>::Kernel as Rolling>::HISTORY,)*
                 }
             }
         }

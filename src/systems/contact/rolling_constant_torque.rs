@@ -41,6 +41,7 @@ impl RollingSubModel for ConstantTorque {
 
 impl Rolling for ConstantTorqueKernel {
     const ON: bool = true;
+    const HISTORY: bool = false;
     #[inline(always)]
     fn force(p: &RollingParams, _: DVec3, fn_abs: f64, vr: DVec3, _: &mut DVec3, _: f64) -> DVec3 {
         let v2 = vr.length_squared();

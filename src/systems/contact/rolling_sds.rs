@@ -10,10 +10,10 @@
 //! the cap is hit F_r is scaled to μ_r |F_n| and ξ_r set so that −k_r ξ_r − γ_r v_r gives it
 //! (LAMMPS; with ξ_r = 0 there the force is zero, as LAMMPS). Torques τ_i = R* n × F_r = −τ_j.
 //!
-//! Not registered in the scene's `rolling` slot yet: the rolling displacement is a second
-//! per-contact history, which the pair lists, their carry across rebuilds and the
-//! checkpoint do not hold yet (`docs/architecture-contact.md`, "Spring-dashpot rolling").
-//! The kernel and its mixing are complete and tested here.
+//! The rolling displacement ξ_r is a second per-contact history: the lists hold it beside ξ
+//! (`Lists::ss.rhist`, `extra_rhist`, `wall_rhist`, sized only for a law with it), carry it
+//! across rebuilds, stash it by particle id and write it into checkpoints; it ends, like ξ,
+//! when the contact opens. Scene: `rolling: Sds(k_r: .., gamma_r: .., mu_r: ..)`.
 
 use super::field_checks::SlotIssues;
 use super::kernel::rotate_into_plane;
@@ -83,6 +83,7 @@ pub fn sds_force(
 
 impl Rolling for SdsKernel {
     const ON: bool = true;
+    const HISTORY: bool = true;
     #[inline(always)]
     fn force(
         p: &RollingParams,

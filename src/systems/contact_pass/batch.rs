@@ -38,6 +38,10 @@ pub(super) struct Batch {
     pub hx: [f64; LANES],
     pub hy: [f64; LANES],
     pub hz: [f64; LANES],
+    /// The rolling displacement ξ_r, for a rolling model with history only.
+    pub rhx: [f64; LANES],
+    pub rhy: [f64; LANES],
+    pub rhz: [f64; LANES],
     /// Pair-type index into `Ctx::pair`.
     pub pt: [u32; LANES],
     pub fx: [f64; LANES],
@@ -78,6 +82,9 @@ impl Batch {
             hx: z,
             hy: z,
             hz: z,
+            rhx: z,
+            rhy: z,
+            rhz: z,
             pt: [0; LANES],
             fx: z,
             fy: z,
@@ -107,6 +114,11 @@ pub(super) fn kernel_lanes<L: Law, const UNIFORM: bool>(
         let dist = b.r2[l].sqrt();
         let delta = b.rs[l] - dist;
         let mut h = DVec3::new(b.hx[l], b.hy[l], b.hz[l]);
+        let mut rh = if <L::R as Rolling>::HISTORY {
+            DVec3::new(b.rhx[l], b.rhy[l], b.rhz[l])
+        } else {
+            DVec3::ZERO
+        };
         let o = pair_force::<L>(
             &pp,
             r,
@@ -120,6 +132,7 @@ pub(super) fn kernel_lanes<L: Law, const UNIFORM: bool>(
                 DVec3::ZERO
             },
             &mut h,
+            &mut rh,
             dt,
         );
         b.fx[l] = o.f.x;
@@ -131,6 +144,11 @@ pub(super) fn kernel_lanes<L: Law, const UNIFORM: bool>(
         b.hx[l] = h.x;
         b.hy[l] = h.y;
         b.hz[l] = h.z;
+        if <L::R as Rolling>::HISTORY {
+            b.rhx[l] = rh.x;
+            b.rhy[l] = rh.y;
+            b.rhz[l] = rh.z;
+        }
         if <L::R as Rolling>::ON {
             b.trx[l] = o.tr.x;
             b.try_[l] = o.tr.y;

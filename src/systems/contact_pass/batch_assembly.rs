@@ -20,6 +20,7 @@ use glam::DVec3;
 pub(super) fn flush<L: Law>(b: &mut Batch, c: &Ctx, ss: &SsRefs, o: &mut BlockOut) {
     let history = <L::T as Tangential>::HISTORY;
     let rolling = <L::R as Rolling>::ON;
+    let roll_history = <L::R as Rolling>::HISTORY;
     for l in 0..b.n {
         let (i, p) = (b.i[l] as usize, b.p[l] as usize);
         // SAFETY: p is an entry of row i of this block's list and j one of its partners,
@@ -58,6 +59,12 @@ pub(super) fn flush<L: Law>(b: &mut Batch, c: &Ctx, ss: &SsRefs, o: &mut BlockOu
                 b.hx[l] = h.x;
                 b.hy[l] = h.y;
                 b.hz[l] = h.z;
+            }
+            if roll_history {
+                let h = *o.rhist.get_unchecked(p - o.p0);
+                b.rhx[l] = h.x;
+                b.rhy[l] = h.y;
+                b.rhz[l] = h.z;
             }
             b.pt[l] = (*c.species.get_unchecked(i) as usize * c.ns
                 + *c.species.get_unchecked(j) as usize) as u32;
@@ -118,6 +125,10 @@ pub(super) fn flush<L: Law>(b: &mut Batch, c: &Ctx, ss: &SsRefs, o: &mut BlockOu
             if history {
                 *o.hist.get_unchecked_mut(b.p[l] as usize - o.p0) =
                     DVec3::new(b.hx[l], b.hy[l], b.hz[l]);
+            }
+            if roll_history {
+                *o.rhist.get_unchecked_mut(b.p[l] as usize - o.p0) =
+                    DVec3::new(b.rhx[l], b.rhy[l], b.rhz[l]);
             }
             if c.diag {
                 let r = DVec3::new(b.rx[l], b.ry[l], b.rz[l]);

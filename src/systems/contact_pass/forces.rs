@@ -33,6 +33,7 @@ pub use super::work::{ForceWork, PartnerKind};
 use crate::scene::resolve::Model;
 use crate::state::{KinView, State};
 use crate::systems::broadphase::Lists;
+use crate::systems::contact::rolling::Rolling;
 use crate::systems::contact::traits::{Law, Tangential};
 use crate::systems::contact_pass::fused_end::{BlockArrays, FusedEnd};
 use crate::systems::team::{self, Padded, SharedMut};
@@ -116,16 +117,20 @@ pub fn compute<L: Law>(
     let fp = SharedMut::new(f);
     let tp = SharedMut::new(t);
     let hp = SharedMut::new(&mut ss.hist);
+    let rhp = SharedMut::new(&mut lists.ss_rhist);
     debug_assert_eq!(ss.shares.len(), nblocks);
     let shp = SharedMut::new(&mut ss.shares);
     let history = <L::T as Tangential>::HISTORY;
+    let roll_history = <L::R as Rolling>::HISTORY;
     let (extra, glued_start) = (&lists.extra, &lists.glued_start);
     assert!(glued_start.len() == nblocks + 1 && glued_start[nblocks] as usize <= extra.len());
     let ghp = SharedMut::new(&mut lists.extra_hist);
+    let ghrp = SharedMut::new(&mut lists.extra_rhist);
     let wall_start = &lists.wall_start;
     assert!(wall_start.len() == nblocks + 1 && wall_start[nblocks] as usize <= lists.walls.len());
     let walls = &lists.walls;
     let whp = SharedMut::new(&mut lists.wall_hist);
+    let whrp = SharedMut::new(&mut lists.wall_rhist);
     let run_block = |b: usize, d: &mut Diag| {
         let (i0, i1) = (
             refs.block_start[b] as usize,
@@ -145,24 +150,15 @@ pub fn compute<L: Law>(
                     t: tp.slice(i0, i1),
                 },
                 p0,
-                hist: if history {
-                    hp.slice(p0, p1)
-                } else {
-                    hp.slice(0, 0)
-                },
+                hist: column(history, hp, p0, p1),
+                rhist: column(roll_history, rhp, p0, p1),
                 shares: &mut shp.slice(b, b + 1)[0].0,
                 glued: &extra[g0..g1],
-                glued_hist: if history {
-                    ghp.slice(g0, g1)
-                } else {
-                    ghp.slice(0, 0)
-                },
+                glued_hist: column(history, ghp, g0, g1),
+                glued_rhist: column(roll_history, ghrp, g0, g1),
                 walls: &walls[w0..w1],
-                wall_hist: if history {
-                    whp.slice(w0, w1)
-                } else {
-                    whp.slice(0, 0)
-                },
+                wall_hist: column(history, whp, w0, w1),
+                wall_rhist: column(roll_history, whrp, w0, w1),
                 diag: d,
             }
         };
@@ -171,17 +167,34 @@ pub fn compute<L: Law>(
             rows,
             glued,
             glued_hist,
+            glued_rhist,
             walls,
             wall_hist,
+            wall_rhist,
             diag,
             ..
         } = &mut o;
-        diag.glued_reaction =
-            glued_and_walls::sphere_pairs::<L>(&c, glued, glued_hist, rows, DVec3::ZERO, diag);
+        diag.glued_reaction = glued_and_walls::sphere_pairs::<L>(
+            &c,
+            glued,
+            glued_hist,
+            glued_rhist,
+            rows,
+            DVec3::ZERO,
+            diag,
+        );
         // the block's wall reactions start from +0
         let mut reaction = std::mem::take(&mut diag.wall_reaction);
         reaction.iter_mut().for_each(|r| *r = DVec3::ZERO);
-        glued_and_walls::wall_pairs::<L>(&c, walls, wall_hist, rows, &mut reaction, diag);
+        glued_and_walls::wall_pairs::<L>(
+            &c,
+            walls,
+            wall_hist,
+            wall_rhist,
+            rows,
+            &mut reaction,
+            diag,
+        );
         diag.wall_reaction = reaction;
     };
     let (block_diags, _) = work.diags.split_at_mut(nblocks);
@@ -247,14 +260,11 @@ pub fn compute<L: Law>(
         .fold(DVec3::ZERO, |s, d| s + d.glued_reaction);
     let d = &mut work.diags[nblocks];
     let n_glued = lists.glued_start[nblocks] as usize;
-    let hist: &mut [DVec3] = if history {
-        &mut lists.extra_hist[n_glued..]
-    } else {
-        &mut []
-    };
+    let hist = tail(history, &mut lists.extra_hist, n_glued);
+    let rhist = tail(roll_history, &mut lists.extra_rhist, n_glued);
     let pairs = &lists.extra[n_glued..];
     work.glued_reaction =
-        glued_and_walls::sphere_pairs::<L>(&c, pairs, hist, &mut rows, glued_reaction, d);
+        glued_and_walls::sphere_pairs::<L>(&c, pairs, hist, rhist, &mut rows, glued_reaction, d);
     // the blocks' wall reactions in block order, then the serial pass's
     work.wall_reaction.clear();
     work.wall_reaction.resize(model.walls.len(), DVec3::ZERO);
@@ -265,11 +275,31 @@ pub fn compute<L: Law>(
     }
     let d = &mut work.diags[nblocks];
     let n_block_walls = lists.wall_start[nblocks] as usize;
-    let hist: &mut [DVec3] = if history {
-        &mut lists.wall_hist[n_block_walls..]
-    } else {
-        &mut []
-    };
+    let hist = tail(history, &mut lists.wall_hist, n_block_walls);
+    let rhist = tail(roll_history, &mut lists.wall_rhist, n_block_walls);
     let pairs = &lists.walls[n_block_walls..];
-    glued_and_walls::wall_pairs::<L>(&c, pairs, hist, &mut rows, &mut work.wall_reaction, d);
+    glued_and_walls::wall_pairs::<L>(
+        &c,
+        pairs,
+        hist,
+        rhist,
+        &mut rows,
+        &mut work.wall_reaction,
+        d,
+    );
+}
+
+/// `[a, b)` of a history column for a law that keeps it (`on`), else an empty slice.
+///
+/// # Safety
+/// As [`SharedMut::slice`]: no other live slice of the column overlaps `[a, b)`.
+#[inline(always)]
+unsafe fn column<'a>(on: bool, m: SharedMut<DVec3>, a: usize, b: usize) -> &'a mut [DVec3] {
+    // SAFETY: the caller's
+    unsafe { if on { m.slice(a, b) } else { m.slice(0, 0) } }
+}
+
+/// `v[from..]` for a law that keeps this history column (`on`), else an empty slice.
+fn tail(on: bool, v: &mut [DVec3], from: usize) -> &mut [DVec3] {
+    if on { &mut v[from..] } else { &mut [] }
 }

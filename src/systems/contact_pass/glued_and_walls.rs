@@ -20,7 +20,7 @@ use glam::DVec3;
 
 /// A pair outside the small–small list (branch vector `r`, radii summing to `rs`, relative
 /// velocity `dv` and ω R sum `rw`): its force and overlap δ if the spheres overlap, else
-/// `None` with the history ξ reset.
+/// `None` with the histories ξ and ξ_r reset.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn extra_pair<L: Law>(
@@ -31,23 +31,25 @@ fn extra_pair<L: Law>(
     rw: DVec3,
     dw: DVec3,
     h: &mut DVec3,
+    rh: &mut DVec3,
     dt: f64,
 ) -> Option<(PairOut, f64)> {
     let r2 = r.length_squared();
     if r2 >= rs * rs {
         *h = DVec3::ZERO;
+        *rh = DVec3::ZERO;
         return None;
     }
     let dist = r2.sqrt();
     let delta = rs - dist;
     Some((
-        pair_force::<L>(pp, r, dist, delta, dv, rw, dw, h, dt),
+        pair_force::<L>(pp, r, dist, delta, dv, rw, dw, h, rh, dt),
         delta,
     ))
 }
 
 /// The sphere pairs `pairs` (with glued spheres, or between a large particle and another
-/// mobile one) and their histories `hist` (empty for a law without history): forces and
+/// mobile one) and their histories `hist` and `rhist` (empty for a law without): forces and
 /// torques added to `rows` (which hold every particle `a`, and every mobile partner `b`),
 /// −F on the glued spheres added to `reaction`, which is returned (see
 /// [`crate::systems::broadphase::large::build_extra`] for why the sums keep their order).
@@ -55,13 +57,15 @@ pub(super) fn sphere_pairs<L: Law>(
     c: &Ctx,
     pairs: &[ExtraPair],
     hist: &mut [DVec3],
+    rhist: &mut [DVec3],
     rows: &mut Rows,
     mut reaction: DVec3,
     diag: &mut Diag,
 ) -> DVec3 {
     let history = <L::T as Tangential>::HISTORY;
     let rolling = <L::R as Rolling>::ON;
-    let mut dummy = DVec3::ZERO;
+    let roll_history = <L::R as Rolling>::HISTORY;
+    let (mut dummy, mut rdummy) = (DVec3::ZERO, DVec3::ZERO);
     for (k, e) in pairs.iter().enumerate() {
         let (a, b) = (e.a as usize, e.b as usize);
         debug_assert!(a >= rows.i0 && a - rows.i0 < rows.f.len());
@@ -78,6 +82,11 @@ pub(super) fn sphere_pairs<L: Law>(
         let r = ka.x - xb - c.shifts[e.code as usize];
         let rs = ra + rb;
         let h = if history { &mut hist[k] } else { &mut dummy };
+        let rh = if roll_history {
+            &mut rhist[k]
+        } else {
+            &mut rdummy
+        };
         let pp = if e.glued {
             &c.pair_glued[e.pp as usize]
         } else {
@@ -85,7 +94,7 @@ pub(super) fn sphere_pairs<L: Law>(
         };
         let (dv, rw) = (ka.v - vb, ka.w * ra + wb * rb);
         let dw = ka.w - wb;
-        let Some((out, delta)) = extra_pair::<L>(pp, r, rs, dv, rw, dw, h, c.dt) else {
+        let Some((out, delta)) = extra_pair::<L>(pp, r, rs, dv, rw, dw, h, rh, c.dt) else {
             continue;
         };
         rows.f[a - rows.i0] += out.f;
@@ -129,17 +138,19 @@ fn wall_pair<L: Law>(
     rw: DVec3,
     w: DVec3,
     h: &mut DVec3,
+    rh: &mut DVec3,
     dt: f64,
 ) -> Option<(PairOut, f64, DVec3)> {
     let dist = wall_distance(wall, y);
     if dist >= ra || dist <= 0.0 {
         *h = DVec3::ZERO;
+        *rh = DVec3::ZERO;
         return None;
     }
     let r = DVec3::new(0.0, y - wall.y, 0.0);
     let delta = ra - dist;
     Some((
-        pair_force::<L>(pp, r, dist, delta, v, rw, w, h, dt),
+        pair_force::<L>(pp, r, dist, delta, v, rw, w, h, rh, dt),
         delta,
         r,
     ))
@@ -149,19 +160,21 @@ fn wall_pair<L: Law>(
 /// the heap buffer `reaction`, which for a block may share a cache line with another block's.
 const LOCAL_WALLS: usize = 4;
 
-/// The wall pairs `pairs` and their histories `hist` (empty for a law without history):
+/// The wall pairs `pairs` and their histories `hist` and `rhist` (empty for a law without):
 /// forces and torques added to `rows`, −F on each wall added to `reaction` (one per wall).
 pub(super) fn wall_pairs<L: Law>(
     c: &Ctx,
     pairs: &[WallPair],
     hist: &mut [DVec3],
+    rhist: &mut [DVec3],
     rows: &mut Rows,
     reaction: &mut [DVec3],
     diag: &mut Diag,
 ) {
     let history = <L::T as Tangential>::HISTORY;
     let rolling = <L::R as Rolling>::ON;
-    let mut dummy = DVec3::ZERO;
+    let roll_history = <L::R as Rolling>::HISTORY;
+    let (mut dummy, mut rdummy) = (DVec3::ZERO, DVec3::ZERO);
     // per wall: the sum continued from `reaction` in list order (either store)
     let mut local = [DVec3::ZERO; LOCAL_WALLS];
     for (l, r) in local.iter_mut().zip(reaction.iter()) {
@@ -173,11 +186,16 @@ pub(super) fn wall_pairs<L: Law>(
         let sp = c.species[a] as usize;
         let ra = c.sp_radius[sp];
         let h = if history { &mut hist[k] } else { &mut dummy };
+        let rh = if roll_history {
+            &mut rhist[k]
+        } else {
+            &mut rdummy
+        };
         let wall = &c.walls[wp.wall as usize];
         let pp = &c.wall_params[sp];
         let ka = c.kin.at(a);
         let Some((out, delta, r)) =
-            wall_pair::<L>(pp, wall, ka.x.y, ra, ka.v, ka.w * ra, ka.w, h, c.dt)
+            wall_pair::<L>(pp, wall, ka.x.y, ra, ka.v, ka.w * ra, ka.w, h, rh, c.dt)
         else {
             continue;
         };

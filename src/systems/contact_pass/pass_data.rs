@@ -72,12 +72,16 @@ pub(super) struct BlockOut<'a> {
     /// First list entry of the block (its histories start there).
     pub p0: usize,
     pub hist: &'a mut [DVec3],
+    /// ξ_r per entry (empty unless the rolling model keeps a history).
+    pub rhist: &'a mut [DVec3],
     pub shares: &'a mut Vec<CrossShare>,
     /// The block's pairs with glued spheres (by particle) and their histories.
     pub glued: &'a [ExtraPair],
     pub glued_hist: &'a mut [DVec3],
+    pub glued_rhist: &'a mut [DVec3],
     /// The block's wall pairs (by particle) and their histories.
     pub walls: &'a [WallPair],
     pub wall_hist: &'a mut [DVec3],
+    pub wall_rhist: &'a mut [DVec3],
     pub diag: &'a mut Diag,
 }

@@ -7,6 +7,7 @@ use super::batch::{Batch, LANES};
 use super::batch_assembly::flush;
 use super::pass_data::{BlockOut, Ctx, SsRefs};
 use crate::systems::broadphase::pair_list::J_MASK;
+use crate::systems::contact::rolling::Rolling;
 use crate::systems::contact::traits::{Law, Tangential};
 use crate::systems::prefetch;
 use glam::DVec3;
@@ -19,8 +20,10 @@ use glam::DVec3;
 #[inline(always)]
 fn small_block_impl<L: Law>(c: &Ctx, ss: &SsRefs, i0: usize, i1: usize, o: &mut BlockOut) {
     let history = <L::T as Tangential>::HISTORY;
+    let roll_history = <L::R as Rolling>::HISTORY;
     let mut b = Batch::new();
     o.shares.clear();
+    assert!(!roll_history || o.rhist.len() == o.hist.len());
     assert!(
         ss.start[i1] as usize <= ss.nbr.len()
             && i1 <= c.kin.len()
@@ -73,6 +76,15 @@ fn small_block_impl<L: Law>(c: &Ctx, ss: &SsRefs, i0: usize, i1: usize, o: &mut 
                     f64::from_bits(h.y.to_bits() & keep),
                     f64::from_bits(h.z.to_bits() & keep),
                 );
+                if roll_history {
+                    // the rolling displacement ends with the contact too
+                    let rh = o.rhist.get_unchecked_mut(p - o.p0);
+                    *rh = DVec3::new(
+                        f64::from_bits(rh.x.to_bits() & keep),
+                        f64::from_bits(rh.y.to_bits() & keep),
+                        f64::from_bits(rh.z.to_bits() & keep),
+                    );
+                }
             }
             *b.p.get_unchecked_mut(b.n) = p as u32;
             *b.i.get_unchecked_mut(b.n) = i as u32;
