@@ -207,13 +207,13 @@ impl Sim {
                     all.moved.extend(ins.moved);
                     all.surface_y = ins.surface_y;
                 }
-                sim.inserted = Some(all);
                 sim.state = st;
-                // a fresh list from the new positions, the old contacts carried over by id (a
-                // rolling displacement only where the insertion kept the pair's ξ)
-                let kept: std::collections::BTreeSet<(u32, u32)> =
-                    history.iter().map(|&(o, p, _)| (o, p)).collect();
-                roll.retain(|&(o, p, _)| kept.contains(&(o, p)));
+                // a fresh list from the new positions, the old contacts carried over by id
+                // (the moved particles' rolling displacements dropped, as their ξ were by
+                // `insert_intruder`)
+                let moved: std::collections::BTreeSet<u32> = all.moved.iter().copied().collect();
+                roll.retain(|(o, p, _)| !moved.contains(o) && !moved.contains(p));
+                sim.inserted = Some(all);
                 sim.lists
                     .rebuild_with_histories(&mut sim.state, &sim.model, &history, &roll);
                 crate::schedule::prime(&mut sim);

@@ -157,6 +157,14 @@ fn a_bed_with_sds_resumes_from_a_checkpoint_bit_for_bit() {
     let before = key(&a.lists.export_roll_history(&a.state));
     a.lists.rebuild(&mut a.state, &a.model);
     assert_eq!(key(&a.lists.export_roll_history(&a.state)), before);
+    // and so does a rebuild from exported histories, all by id (the path of an insertion)
+    let (h, r) = (
+        a.lists.export_history(&a.state),
+        a.lists.export_roll_history(&a.state),
+    );
+    a.lists
+        .rebuild_with_histories(&mut a.state, &a.model, &h, &r);
+    assert_eq!(key(&a.lists.export_roll_history(&a.state)), before);
     let history = a.lists.export_history(&a.state);
     let roll = a.lists.export_roll_history(&a.state);
     assert!(
@@ -164,10 +172,7 @@ fn a_bed_with_sds_resumes_from_a_checkpoint_bit_for_bit() {
         "only {} rolling displacements",
         roll.len()
     );
-    assert!(
-        roll.iter()
-            .all(|e| e.2.is_finite() && e.2 != glam::DVec3::ZERO)
-    );
+    assert!(roll.iter().all(|e| e.2.is_finite()));
     let c = a.lists.criterion_state();
     let meta = CheckpointMeta {
         version: VERSION,

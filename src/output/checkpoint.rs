@@ -17,7 +17,10 @@
 //! with the length its metadata implies), then the structure (lengths, trailing bytes).
 //!
 //! Policy for formats:
-//! - format 2 (this binary writes it): checksummed; read.
+//! - format 2 (this binary writes it): checksummed; read. Since 2026-12-25 a format-2 file
+//!   of a scene with a rolling model with history also holds `n_roll_history` rolling
+//!   displacements; a binary from before refuses it ("bytes follow the last contact
+//!   history"), as it refuses the scene itself (it has no `Sds` model).
 //! - format 1 (granlift 0.1.0 before checksums; its header already said version 1, so it is
 //!   the "unversioned" format of the docs): the same layout without the checksum; read, and
 //!   reported as "format 1 (no checksum)" so the caller can say that its integrity is
@@ -157,9 +160,11 @@ pub fn encode(meta: &CheckpointMeta, st: &State, history: &[Entry]) -> Vec<u8> {
 }
 
 /// Serialise a checkpoint with its contact histories and rolling displacements (`roll`;
-/// `meta.n_roll_history` must count them).
+/// `meta.n_roll_history` is set to their count).
 pub fn encode_all(meta: &CheckpointMeta, st: &State, history: &[Entry], roll: &[Entry]) -> Vec<u8> {
     let mut meta = meta.clone();
+    // the count the reader trusts is that of the entries written
+    meta.n_roll_history = roll.len();
     meta.image = (0..st.n())
         .flat_map(|s| {
             let i = st.image.get(s).copied().unwrap_or([0; 3]);

@@ -11,7 +11,7 @@
 //! (LAMMPS; with ξ_r = 0 there the force is zero, as LAMMPS). Torques τ_i = R* n × F_r = −τ_j.
 //!
 //! The rolling displacement ξ_r is a second per-contact history: the lists hold it beside ξ
-//! (`Lists::ss.rhist`, `extra_rhist`, `wall_rhist`, sized only for a law with it), carry it
+//! (`Lists::ss_rhist`, `extra_rhist`, `wall_rhist`, sized only for a law with it), carry it
 //! across rebuilds, stash it by particle id and write it into checkpoints; it ends, like ξ,
 //! when the contact opens. Scene: `rolling: Sds(k_r: .., gamma_r: .., mu_r: ..)`.
 

@@ -123,6 +123,14 @@ pub fn compute<L: Law>(
     let history = <L::T as Tangential>::HISTORY;
     let roll_history = <L::R as Rolling>::HISTORY;
     let (extra, glued_start) = (&lists.extra, &lists.glued_start);
+    // the history columns the blocks slice without bounds checks hold one entry per pair
+    assert!(!history || (ss.hist.len() == ss.nbr.len() && lists.extra_hist.len() == extra.len()));
+    assert!(
+        !roll_history
+            || (lists.ss_rhist.len() == ss.nbr.len()
+                && lists.extra_rhist.len() == extra.len()
+                && lists.wall_rhist.len() == lists.walls.len())
+    );
     assert!(glued_start.len() == nblocks + 1 && glued_start[nblocks] as usize <= extra.len());
     let ghp = SharedMut::new(&mut lists.extra_hist);
     let ghrp = SharedMut::new(&mut lists.extra_rhist);

@@ -23,7 +23,6 @@ fn small_block_impl<L: Law>(c: &Ctx, ss: &SsRefs, i0: usize, i1: usize, o: &mut 
     let roll_history = <L::R as Rolling>::HISTORY;
     let mut b = Batch::new();
     o.shares.clear();
-    assert!(!roll_history || o.rhist.len() == o.hist.len());
     assert!(
         ss.start[i1] as usize <= ss.nbr.len()
             && i1 <= c.kin.len()
