@@ -56,13 +56,7 @@ impl Lists {
             &self.extra_hist,
             &self.wall_hist,
             st,
-            |a, b, h, mobile| {
-                if mobile {
-                    stash.push_pair(a, b, h)
-                } else {
-                    stash.push(a, b, h)
-                }
-            },
+            |a, b, h, mobile| stash.push_keyed(a, b, h, mobile, true),
         );
         self.stash = stash;
     }
@@ -82,7 +76,7 @@ impl Lists {
         };
         for i in 0..rows {
             row_histories(&self.ss, &self.ss_rhist, st, i, |a, b, h| {
-                rs.push_pair_same(a, b, h)
+                rs.push_keyed(a, b, h, true, false)
             });
         }
         side_histories(
@@ -90,13 +84,7 @@ impl Lists {
             &self.extra_rhist,
             &self.wall_rhist,
             st,
-            |a, b, h, mobile| {
-                if mobile {
-                    rs.push_pair_same(a, b, h)
-                } else {
-                    rs.push(a, b, h)
-                }
-            },
+            |a, b, h, mobile| rs.push_keyed(a, b, h, mobile, false),
         );
         self.rstash = rs;
     }
@@ -120,25 +108,9 @@ impl Lists {
             return;
         }
         self.stash.finish(st.slot_of_id.len());
-        let ss = &mut self.ss;
-        let (start, nbr, stash) = (&ss.start, &ss.nbr, &self.stash);
-        let hp = SharedMut::new(&mut ss.hist);
-        let ns = st.n_small;
-        let look = |tid: usize, m: usize| {
-            let r = team::share(tid, m, ns);
-            let (a, b) = (start[r.start] as usize, start[r.end] as usize);
-            // SAFETY: the entries of the rows of thread `tid`, [a, b), are its alone.
-            let hist = unsafe { hp.slice(a, b) };
-            for i in r {
-                let idi = st.id[i];
-                for p in start[i] as usize..start[i + 1] as usize {
-                    let j = (nbr[p] & J_MASK) as usize;
-                    hist[p - a] = stash.get(idi, st.id[j]);
-                }
-            }
-        };
         if rows {
-            team::run_if(team::worth(ns), &look);
+            let ss = &mut self.ss;
+            rows_lookup(&self.stash, &ss.start, &ss.nbr, &mut ss.hist, st);
         }
         side_lookup(
             &self.stash,
@@ -150,9 +122,9 @@ impl Lists {
         );
     }
 
-    /// The rolling column's part of [`Self::restore_histories`] (serial).
+    /// The rolling column's part of [`Self::restore_histories`].
     fn restore_roll(&mut self, st: &State, rows: bool) {
-        let n = if self.roll_history { 1 } else { 0 };
+        let n = usize::from(self.roll_history);
         self.extra_rhist.clear();
         self.wall_rhist.clear();
         self.extra_rhist.resize(n * self.extra.len(), DVec3::ZERO);
@@ -162,13 +134,13 @@ impl Lists {
         }
         self.rstash.finish(st.slot_of_id.len());
         if rows {
-            let (ss, col) = (&self.ss, &mut self.ss_rhist);
-            for i in 0..st.n_small {
-                for p in ss.start[i] as usize..ss.start[i + 1] as usize {
-                    let j = (ss.nbr[p] & J_MASK) as usize;
-                    col[p] = self.rstash.get(st.id[i], st.id[j]);
-                }
-            }
+            rows_lookup(
+                &self.rstash,
+                &self.ss.start,
+                &self.ss.nbr,
+                &mut self.ss_rhist,
+                st,
+            );
         }
         side_lookup(
             &self.rstash,
@@ -317,4 +289,32 @@ fn side_lookup(
     for (w, h) in walls.iter().zip(wall_col.iter_mut()) {
         *h = stash.get(st.id[w.a as usize], WALL_KEY - w.wall);
     }
+}
+
+/// Look the small–small rows' (`start`, `nbr`) histories up in `stash` (finished) into the
+/// column `col` (one entry per list entry), on the step's team when it is worth it.
+fn rows_lookup(
+    stash: &history_stash::HistoryStash,
+    start: &[u32],
+    nbr: &[u32],
+    col: &mut [DVec3],
+    st: &State,
+) {
+    assert_eq!(col.len(), nbr.len());
+    let hp = SharedMut::new(col);
+    let ns = st.n_small;
+    let look = |tid: usize, m: usize| {
+        let r = team::share(tid, m, ns);
+        let (a, b) = (start[r.start] as usize, start[r.end] as usize);
+        // SAFETY: the entries of the rows of thread `tid`, [a, b), are its alone.
+        let hist = unsafe { hp.slice(a, b) };
+        for i in r {
+            let idi = st.id[i];
+            for p in start[i] as usize..start[i + 1] as usize {
+                let j = (nbr[p] & J_MASK) as usize;
+                hist[p - a] = stash.get(idi, st.id[j]);
+            }
+        }
+    };
+    team::run_if(team::worth(ns), &look);
 }

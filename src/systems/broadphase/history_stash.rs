@@ -52,12 +52,23 @@ impl HistoryStash {
         push_pair(&mut self.raw, a, b, xi);
     }
 
-    /// Stash a mobile–mobile history that is the same from both sides (the rolling
-    /// displacement) under both ids.
+    /// Stash `v` of `owner` relative to `partner`, and when the partner is mobile under its
+    /// id too: negated when `antisymmetric` (ξ, the owner's displacement relative to the
+    /// partner), as it is otherwise (the rolling displacement, the same from both sides).
     #[inline]
-    pub fn push_pair_same(&mut self, a: u32, b: u32, v: DVec3) {
-        self.raw.push((a, b, v));
-        self.raw.push((b, a, v));
+    pub fn push_keyed(
+        &mut self,
+        owner: u32,
+        partner: u32,
+        v: DVec3,
+        mobile: bool,
+        antisymmetric: bool,
+    ) {
+        self.raw.push((owner, partner, v));
+        if mobile {
+            self.raw
+                .push((partner, owner, if antisymmetric { -v } else { v }));
+        }
     }
 
     /// Append entries collected elsewhere (with [`push_pair`]), in their order.

@@ -74,20 +74,12 @@ impl Lists {
         if self.history {
             let n_mobile_ids = st.slot_of_id.len() as u32;
             let mobile = |p: u32| p < n_mobile_ids && st.slot_of_id[p as usize] != u32::MAX;
+            // mobile partners are looked up from either side
             for &(o, p, h) in history {
-                // mobile partners are looked up from either side
-                if mobile(p) {
-                    self.stash.push_pair(o, p, h);
-                } else {
-                    self.stash.push(o, p, h);
-                }
+                self.stash.push_keyed(o, p, h, mobile(p), true);
             }
             for &(o, p, h) in roll.iter().filter(|_| self.roll_history) {
-                if mobile(p) {
-                    self.rstash.push_pair_same(o, p, h);
-                } else {
-                    self.rstash.push(o, p, h);
-                }
+                self.rstash.push_keyed(o, p, h, mobile(p), false);
             }
         }
         self.restore_histories(st, true);

@@ -3,7 +3,7 @@
 //! the rest of the scene's validation.
 
 use crate::scene::issue::{Issue, Severity};
-use crate::scene::limits::{MAX_MU, Num, Range, non_negative_error, positive_error};
+use crate::scene::limits::{MAX_MU, MAX_STIFFNESS, Num, Range, non_negative_error, positive_error};
 
 /// The issues of one slot (`normal`, `damping`, `tangential`, `rolling`) of `contact`.
 pub struct SlotIssues<'a> {
@@ -59,6 +59,28 @@ impl<'a> SlotIssues<'a> {
                 None,
             );
         }
+    }
+
+    /// The normal stiffness `k_n` [N/m] of a spring model, in `(0, MAX_STIFFNESS]`.
+    pub fn k_n(&mut self, k_n: f64) {
+        self.positive_max(
+            "k_n",
+            k_n,
+            "the normal stiffness k_n [N/m]",
+            MAX_STIFFNESS,
+            "N/m",
+        );
+    }
+
+    /// The tangential stiffness `k_t` [N/m] of a history model, in `[0, MAX_STIFFNESS]`.
+    pub fn k_t(&mut self, k_t: f64) {
+        self.non_negative_max(
+            "k_t",
+            k_t,
+            "the tangential stiffness k_t [N/m]",
+            MAX_STIFFNESS,
+            "N/m",
+        );
     }
 
     /// A Coulomb friction coefficient `mu` in `[0, MAX_MU]`.

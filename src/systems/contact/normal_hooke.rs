@@ -5,7 +5,6 @@ use super::field_checks::SlotIssues;
 use super::normal::NormalSubModel;
 use super::params::PairParams;
 use super::traits::Normal;
-use crate::scene::limits::MAX_STIFFNESS;
 
 /// The scene's fields (`normal: Hooke(k_n: ..)`): the stiffness `k_n` [N/m].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -16,13 +15,7 @@ pub struct HookeModel {
 impl NormalSubModel for HookeModel {
     type Kernel = Hooke;
     fn validate(&self, c: &mut SlotIssues) {
-        c.positive_max(
-            "k_n",
-            self.k_n,
-            "the normal stiffness k_n [N/m]",
-            MAX_STIFFNESS,
-            "N/m",
-        );
+        c.k_n(self.k_n);
     }
     fn mix(&self, p: &mut PairParams, _rstar: f64, _mstar: f64) {
         p.kn = self.k_n;

@@ -16,7 +16,7 @@ use super::params::PairParams;
 use super::rolling::Rolling;
 use super::tangential::TangentialSubModel;
 use super::traits::Tangential;
-use crate::scene::limits::{MAX_DAMPING, MAX_STIFFNESS};
+use crate::scene::limits::MAX_DAMPING;
 
 /// The scene's fields, `tangential: Eq9History(k_t: .., gamma_t: .., mu: ..)`: k_t [N/m], γ_t [(N/m)^(1/2)], μ [-].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -29,13 +29,7 @@ pub struct Eq9HistoryModel {
 impl TangentialSubModel for Eq9HistoryModel {
     type Kernel = Eq9History;
     fn validate(&self, c: &mut SlotIssues) {
-        c.non_negative_max(
-            "k_t",
-            self.k_t,
-            "the tangential stiffness k_t [N/m]",
-            MAX_STIFFNESS,
-            "N/m",
-        );
+        c.k_t(self.k_t);
         c.non_negative_max(
             "gamma_t",
             self.gamma_t,

@@ -7,7 +7,7 @@ use super::params::PairParams;
 use super::rolling::Rolling;
 use super::tangential::TangentialSubModel;
 use super::traits::Tangential;
-use crate::scene::limits::{MAX_DAMPING, MAX_STIFFNESS};
+use crate::scene::limits::MAX_DAMPING;
 
 /// The scene's fields, `tangential: LinearHistory(k_t: .., eta_t: .., mu: ..)`: k_t [N/m], η_t [kg/s], μ [-].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -20,13 +20,7 @@ pub struct LinearHistoryModel {
 impl TangentialSubModel for LinearHistoryModel {
     type Kernel = LinearHistory;
     fn validate(&self, c: &mut SlotIssues) {
-        c.non_negative_max(
-            "k_t",
-            self.k_t,
-            "the tangential stiffness k_t [N/m]",
-            MAX_STIFFNESS,
-            "N/m",
-        );
+        c.k_t(self.k_t);
         c.non_negative_max(
             "eta_t",
             self.eta_t,
