@@ -2,7 +2,7 @@
 //! its radical Voronoi cell among the bed, glued base particles and the other intruders
 //! (`voronoi.rs`), in a box periodic in x and z and bounded by y = 0 and the highest top.
 //! Used on a run's final state (`lift`) and as the run's series `phi_i.csv` (one sample per
-//! four point-probe samples, `app/run/observe.rs`), which gives φ_I its SE.
+//! four point-probe samples, `app/run/observers/intruder_cell.rs`), which gives φ_I its SE.
 
 use super::models::volume;
 use super::voronoi::{Bounds, Site, radical_cell_volume_near};

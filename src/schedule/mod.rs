@@ -12,7 +12,8 @@
 //!                          (inside the contact pass where each thread has one block:
 //!                          `systems::contact_pass::fused_end`)
 //!
-//!   observers (observers.rs), each at its declared cadence, in this order
+//!   observers, each at its declared cadence, in this order (the registry
+//!   `app::run::observers`, one line each; a test checks this table against it)
 //!   watchdog               overlap and finiteness checks          state + diagnostics
 //!   thermo                 thermo.csv row                          state + diagnostics
 //!   tether row             tether.csv row                          step results
@@ -21,6 +22,7 @@
 //!   frames                 VTK / dump frame                        state
 //!   contact frames         contacts.dump frame                     state + diagnostics
 //!   probes                 CG profiles, point probe, w study       state + diagnostics
+//!   intruder cell          φ_I of the intruders (phi_i.csv)        state
 //!   settled                settled height, once                    state
 //!   adaptive stop          lift SE against time.until_se           state
 //!   checkpoint             on request (wall clock, signal)         state
@@ -36,11 +38,12 @@
 //!
 //! The scene decides which systems exist: no intruder → no tether system and no tether
 //! observers; the contact law is chosen once and monomorphised; probes exist only if
-//! configured. The observers' own code is in `app::run` (one file per output), declared
-//! there in `app::run::observe::declare`.
+//! configured. Each observer is one file of `app::run::observers` (its cadence and needs,
+//! the output stream it writes, what it records) plus its line in that folder's registry;
+//! `observers.rs` here derives each step's plan from their declarations.
 
 pub mod observers;
 mod physics;
 
-pub use observers::{Cadence, Declared, Needs, Observer, ObserverSchedule, StepPlan};
+pub use observers::{Cadence, Declared, Needs, ObserverKey, ObserverSchedule, StepPlan};
 pub use physics::{Phase, Schedule, System, prime, run_system, step};

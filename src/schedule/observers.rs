@@ -10,39 +10,15 @@
 //! observer that reads positions, velocities or forces ([`Needs::STATE`] or stronger) never
 //! sees a fused step's half-done state.
 
-/// The observers, in the order they run at the end of a step (the declaration order of this
-/// enum is the run order).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub enum Observer {
-    /// Overlap and finiteness checks (`watchdog`); a failure ends the run.
-    Watchdog,
-    /// A `thermo.csv` row.
-    Thermo,
-    /// A `tether.csv` row (the spring force and height of the last evaluation).
-    TetherRow,
-    /// The mean spring force over the averaging window (every step from its start).
-    SpringMean,
-    /// A sample of the slab profiles (`profiles.csv`).
-    SlabProfile,
-    /// A VTK frame and/or a dump frame.
-    Frames,
-    /// A contact frame (`contacts.dump`).
-    ContactFrames,
-    /// The coarse-graining probes (CG profiles, point probe, w study).
-    Probes,
-    /// The intruders' radical Voronoi solid fraction φ_I (`phi_i.csv`).
-    IntruderCell,
-    /// The settled height and bulk fraction, once, at the end of settling.
-    Settled,
-    /// The adaptive stop (`time.until_se`): checked at fixed step multiples only.
-    AdaptiveStop,
-    /// A checkpoint requested at run time (the wall clock, a signal).
-    Checkpoint,
-    /// The last step of the run (final checkpoint and summary).
-    End,
+/// The key of an observer: a fieldless enum whose declaration order is the run order. The
+/// run's observers are registered in `app::run::observers` (one line each), which generates
+/// that enum; this module only needs to index and list it.
+pub trait ObserverKey: Copy + Eq + Ord + std::fmt::Debug + 'static {
+    /// Every observer, in run order (`ALL[k].index() == k`; at most 64).
+    const ALL: &'static [Self];
+    /// Its position in [`Self::ALL`].
+    fn index(self) -> usize;
 }
-
-const COUNT: usize = Observer::End as usize + 1;
 
 /// When an observer runs: at the end of the steps its cadence selects (step numbers count
 /// from t = 0, so a resumed run observes the same steps as an uninterrupted one).
@@ -106,14 +82,14 @@ impl Needs {
 
 /// One observer's declaration.
 #[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Declared {
-    pub observer: Observer,
+pub struct Declared<O> {
+    pub observer: O,
     pub cadence: Cadence,
     pub needs: Needs,
 }
 
-impl Declared {
-    pub fn new(observer: Observer, cadence: Cadence, needs: Needs) -> Declared {
+impl<O> Declared<O> {
+    pub fn new(observer: O, cadence: Cadence, needs: Needs) -> Declared<O> {
         Declared {
             observer,
             cadence,
@@ -124,71 +100,56 @@ impl Declared {
 
 /// What one step does at its end, derived from the declarations.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct StepPlan {
+pub struct StepPlan<O> {
     /// The step's end may be fused with the next step's start.
     pub fused: bool,
     /// The contact pass records its diagnostics.
     pub diagnostics: bool,
-    due: [bool; COUNT],
+    /// Bit `o.index()`: `o` runs.
+    due: u64,
+    key: std::marker::PhantomData<O>,
 }
 
-impl StepPlan {
+impl<O: ObserverKey> StepPlan<O> {
     /// Whether `o` runs at the end of this step.
-    pub fn runs(&self, o: Observer) -> bool {
-        self.due[o as usize]
+    pub fn runs(&self, o: O) -> bool {
+        self.due >> o.index() & 1 == 1
     }
 
     /// The observers that run, in their order.
-    pub fn due(&self) -> impl Iterator<Item = Observer> + '_ {
-        ALL.iter().copied().filter(|&o| self.runs(o))
+    pub fn due(&self) -> impl Iterator<Item = O> + '_ {
+        O::ALL.iter().copied().filter(|&o| self.runs(o))
     }
 }
 
-const ALL: [Observer; COUNT] = [
-    Observer::Watchdog,
-    Observer::Thermo,
-    Observer::TetherRow,
-    Observer::SpringMean,
-    Observer::SlabProfile,
-    Observer::Frames,
-    Observer::ContactFrames,
-    Observer::Probes,
-    Observer::IntruderCell,
-    Observer::Settled,
-    Observer::AdaptiveStop,
-    Observer::Checkpoint,
-    Observer::End,
-];
-
 /// The declared observers of a run.
-#[derive(Debug, Clone, Default, PartialEq, Eq)]
-pub struct ObserverSchedule {
-    list: Vec<Declared>,
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ObserverSchedule<O> {
+    list: Vec<Declared<O>>,
 }
 
-impl ObserverSchedule {
+impl<O: ObserverKey> ObserverSchedule<O> {
     /// The observers a run declares (at most one declaration each; an observer the scene
     /// does not configure is left out).
-    pub fn new(list: Vec<Declared>) -> ObserverSchedule {
-        let mut seen = [false; COUNT];
+    pub fn new(list: Vec<Declared<O>>) -> ObserverSchedule<O> {
+        assert!(O::ALL.len() <= 64, "at most 64 observers");
+        let mut seen = 0u64;
         for d in &list {
-            assert!(
-                !std::mem::replace(&mut seen[d.observer as usize], true),
-                "{:?} declared twice",
-                d.observer
-            );
+            let bit = 1u64 << d.observer.index();
+            assert!(seen & bit == 0, "{:?} declared twice", d.observer);
+            seen |= bit;
         }
         ObserverSchedule { list }
     }
 
     /// The plan of the end of step `step`; `requested`: an on-request observer (the
     /// checkpoint) is wanted there.
-    pub fn plan(&self, step: u64, requested: bool) -> StepPlan {
-        let mut due = [false; COUNT];
+    pub fn plan(&self, step: u64, requested: bool) -> StepPlan<O> {
+        let mut due = 0u64;
         let (mut state, mut diagnostics) = (false, false);
         for d in &self.list {
             if d.cadence.due(step, requested) {
-                due[d.observer as usize] = true;
+                due |= 1u64 << d.observer.index();
                 state |= d.needs.state;
                 diagnostics |= d.needs.diagnostics;
             }
@@ -197,6 +158,7 @@ impl ObserverSchedule {
             fused: !(state || diagnostics),
             diagnostics,
             due,
+            key: std::marker::PhantomData,
         }
     }
 }
@@ -206,10 +168,52 @@ mod tests {
     use super::*;
     use proptest::prelude::*;
 
+    /// A stand-in for the run's registry: 13 observers, the last two on request and at the end.
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+    enum K {
+        A,
+        B,
+        C,
+        D,
+        E,
+        F,
+        G,
+        H,
+        I,
+        J,
+        L,
+        Request,
+        End,
+    }
+
+    const COUNT: usize = 13;
+
+    impl ObserverKey for K {
+        const ALL: &'static [K] = &[
+            K::A,
+            K::B,
+            K::C,
+            K::D,
+            K::E,
+            K::F,
+            K::G,
+            K::H,
+            K::I,
+            K::J,
+            K::L,
+            K::Request,
+            K::End,
+        ];
+        fn index(self) -> usize {
+            self as usize
+        }
+    }
+
     #[test]
     fn all_lists_every_observer_in_enum_order() {
-        for (k, o) in ALL.iter().enumerate() {
-            assert_eq!(*o as usize, k);
+        assert_eq!(K::ALL.len(), COUNT);
+        for (k, o) in K::ALL.iter().enumerate() {
+            assert_eq!(o.index(), k);
         }
     }
 
@@ -234,8 +238,8 @@ mod tests {
     #[should_panic(expected = "declared twice")]
     fn an_observer_is_declared_once() {
         ObserverSchedule::new(vec![
-            Declared::new(Observer::Thermo, Cadence::every(2), Needs::STATE),
-            Declared::new(Observer::Thermo, Cadence::every(3), Needs::STATE),
+            Declared::new(K::B, Cadence::every(2), Needs::STATE),
+            Declared::new(K::B, Cadence::every(3), Needs::STATE),
         ]);
     }
 
@@ -253,16 +257,16 @@ mod tests {
             requested: bool,
         ) {
             let mut seen = [false; COUNT];
-            let list: Vec<Declared> = decl
+            let list: Vec<Declared<K>> = decl
                 .iter()
                 .filter(|d| !std::mem::replace(&mut seen[d.0], true))
                 .map(|&(o, every, from, n)| {
-                    let cadence = if o == Observer::Checkpoint as usize {
+                    let cadence = if o == K::Request as usize {
                         Cadence::OnRequest
                     } else {
                         Cadence::Every { every, from }
                     };
-                    Declared::new(ALL[o], cadence, needs_of(n))
+                    Declared::new(K::ALL[o], cadence, needs_of(n))
                 })
                 .collect();
             let s = ObserverSchedule::new(list.clone());
@@ -277,11 +281,11 @@ mod tests {
                 }
             }
             prop_assert_eq!(p.fused, !sync);
-            let undeclared = ALL.iter().filter(|o| !list.iter().any(|d| d.observer == **o));
+            let undeclared = K::ALL.iter().filter(|o| !list.iter().any(|d| d.observer == **o));
             for o in undeclared {
                 prop_assert!(!p.runs(*o));
             }
-            let order: Vec<Observer> = p.due().collect();
+            let order: Vec<K> = p.due().collect();
             prop_assert!(order.windows(2).all(|w| w[0] < w[1]));
         }
     }

@@ -15,7 +15,7 @@
 //! average; see the module doc of `probe::block_series` for why the block SE is theirs.
 
 use super::Runner;
-use super::observe::base_floor;
+use super::accumulators::base_floor;
 use crate::lift::stats::Average;
 use crate::probe::block_series::{BlockSeries, MergingBlocks};
 use crate::probe::cg_profiles::{Bagnold, CgProfiles, interpolate};

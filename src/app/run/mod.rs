@@ -6,27 +6,25 @@
 //! - `start.rs`, a fresh run, a run `--from` another's state, or a resume from the checkpoint;
 //! - `step_loop.rs`, the step loop only (fusion choice, signals, watchdog, adaptive stop,
 //!   progress);
-//! - `observe.rs`, what the loop observes at the end of a step, and the accumulators a
-//!   checkpoint carries;
-//! - `checkpoint.rs`, writing the checkpoint and the files derived from the accumulators;
+//! - `observers/`, every observer of a step's end, one file each (its cadence, its output
+//!   stream with its header, what it records) and one registry line each, in run order;
+//! - `accumulators.rs`, the observers' accumulators that a checkpoint carries;
+//! - `checkpoint.rs`, writing the checkpoint and the files derived from the accumulators
+//!   (`profiles.rs`: `profiles.csv`);
 //! - `summary.rs`, `summary.json`;
-//! - the output streams, one file per format with its header writer: `streams.rs` (the set
-//!   and the common header), `thermo.rs`, `tether.rs`, `dump.rs`, `contacts.rs`, `profiles.rs`.
+//! - `streams.rs`, the open output streams and the header they share.
 
+mod accumulators;
 mod bulk_blocks;
 mod checkpoint;
-mod contacts;
-mod dump;
-mod observe;
+mod observers;
 mod profiles;
 mod start;
 mod step_loop;
 mod streams;
 mod summary;
-mod tether;
-mod thermo;
 
-pub use observe::Observers;
+pub use accumulators::Observers;
 pub use profiles::write_profiles;
 
 use crate::output::checkpoint::CheckpointError;
@@ -34,7 +32,7 @@ use crate::output::summary::Summary;
 use crate::scene::schema::Scene;
 use crate::sim::Sim;
 use crate::systems::watchdog;
-use observe::base_floor;
+use accumulators::base_floor;
 use start::{clear_for_fresh_run, fresh, resume};
 use std::path::{Path, PathBuf};
 use streams::Streams;
@@ -137,6 +135,8 @@ struct Runner<'a> {
     profile_start: u64,
     interrupt: crate::app::interrupt::Interrupts,
     pcfg: crate::app::probes::ProbeConfig,
+    /// The adaptive stop (`time.until_se`), if the scene sets one.
+    stop: Option<crate::app::adaptive_stop::StopRule>,
 }
 
 /// Run a scene (validated) from scratch or from the checkpoint in `opts.out`.
@@ -177,6 +177,7 @@ pub fn run(mut scene: Scene, scene_path: &Path, opts: &RunOptions) -> Result<Sum
         bin,
         interrupt,
         pcfg: crate::app::probes::ProbeConfig::of(&filled_for_cfg, dt_for_cfg),
+        stop: crate::app::adaptive_stop::StopRule::of(&filled_for_cfg),
     };
     r.drive()
 }

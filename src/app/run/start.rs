@@ -6,8 +6,8 @@
 //! back to their checkpointed lengths, so that the resumed run is bit-identical to an
 //! uninterrupted one.
 
-use super::thermo::thermo_row;
-use super::{Observers, RunError, RunOptions, Streams, contacts, dump, io, tether, thermo};
+use super::observers::{create_streams, reopen_streams};
+use super::{Observers, RunError, RunOptions, Streams, io};
 use crate::output::atomic::write_atomic;
 use crate::output::checkpoint::{self, scene_hash};
 use crate::output::run_folder;
@@ -60,21 +60,8 @@ pub(super) fn fresh(
             Sim::warm_start(scene.clone(), &ck)?
         }
     };
-    let thermo = thermo::create(scene, &sim, opts)?;
-    let tether = tether::create(scene, &sim, opts)?;
-    let dump = dump::create(scene, opts)?;
-    let contacts = contacts::create(scene, &sim, opts)?;
-    let mut streams = Streams {
-        thermo,
-        tether,
-        dump,
-        contacts,
-    };
-    // the initial state (step 0) as the first thermo row
-    streams
-        .thermo
-        .row(&thermo_row(&sim))
-        .map_err(io("writing thermo.csv"))?;
+    // (thermo.csv's first row is the initial state, step 0)
+    let streams = create_streams(scene, &sim, opts)?;
     Ok((sim, Observers::default(), streams))
 }
 
@@ -124,20 +111,8 @@ pub(super) fn resume(
         ))
     })?;
     let len = |k: &str| ck.meta.streams.get(k).copied().unwrap_or(0);
-    let thermo = thermo::reopen(opts, &len)?;
-    let tether = tether::reopen(&sim, opts, &len)?;
+    let streams = reopen_streams(scene, &sim, opts, &len)?;
     write_atomic(&opts.out.join("scene.ron"), to_ron(scene).as_bytes())
         .map_err(io("writing scene.ron"))?;
-    let dump = dump::reopen(scene, opts, &len)?;
-    let contacts = contacts::reopen(scene, opts, &len)?;
-    Ok((
-        sim,
-        obs,
-        Streams {
-            thermo,
-            tether,
-            dump,
-            contacts,
-        },
-    ))
+    Ok((sim, obs, streams))
 }

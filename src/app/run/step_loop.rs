@@ -1,16 +1,16 @@
 //! The step loop: "the runner only runs". One step at a time to the end of the run, each as
 //! its plan says ([`crate::schedule::ObserverSchedule::plan`], from the observers'
-//! declarations in [`super::observe`]: fused or synchronous, which observers run); the
+//! declarations in [`super::observers`]: fused or synchronous, which observers run); the
 //! watchdog, the signals
 //! (a checkpoint, then [`RunError::Interrupted`]), the adaptive stop (`time.until_se`), the
 //! wall-clock checkpoints and the progress bar. What a step's end observes is in
-//! [`super::observe`].
+//! [`super::observers`].
 
+use super::observers::Observer;
 use super::{RunError, Runner, UNTIL_SE_STOP, io};
 use crate::output::atomic::write_atomic;
 use crate::output::progress::Progress;
 use crate::output::summary::Summary;
-use crate::schedule::Observer;
 use crate::systems::watchdog;
 use std::time::Instant;
 
@@ -41,9 +41,9 @@ impl Runner<'_> {
         let mut session_steps = 0u64;
         let session_rebuilds_from = self.sim.lists.rebuilds;
         // the adaptive stop (`time.until_se`), checked at fixed step multiples only
-        let stop = crate::app::adaptive_stop::StopRule::of(&sc);
+        let stop = self.stop.clone();
         // every observer's cadence, declared once: the plan of each step derives from it
-        let observers = self.declare(stop.as_ref());
+        let observers = self.declare();
         let mut stopped_at: Option<u64> = None;
         if !self.opts.resume {
             // a last good state exists from the start

@@ -1,35 +1,47 @@
 //! The append-only output streams of a run and the comment header they share (version,
 //! provenance, scene, seed, dt, θ, then one line per column). Their lengths go into every
-//! checkpoint; a resume cuts each file back to its length there. One file per format
-//! writes its header and rows: [`super::thermo`], [`super::tether`], [`super::dump`],
-//! [`super::contacts`].
+//! checkpoint; a resume cuts each file back to its length there. Each stream belongs to the
+//! observer that writes it, whose file (in [`super::observers`]) creates it with its header
+//! and writes its rows.
 
+use super::observers::Observer;
 use crate::output::csv::CsvStream;
 use crate::output::provenance::Provenance;
 use crate::scene::schema::Scene;
 use crate::sim::Sim;
 use std::collections::BTreeMap;
 
+/// The open streams, each under the observer that writes it.
+#[derive(Default)]
 pub(super) struct Streams {
-    pub(super) thermo: CsvStream,
-    pub(super) tether: Option<CsvStream>,
-    pub(super) dump: Option<CsvStream>,
-    /// `contacts.dump` (`output.contacts`).
-    pub(super) contacts: Option<CsvStream>,
+    open: Vec<(Observer, &'static str, CsvStream)>,
 }
 
 impl Streams {
+    /// Add `o`'s stream, if it has one in this run.
+    pub(super) fn insert(&mut self, o: Observer, s: Option<CsvStream>) {
+        if let Some(s) = s {
+            let name = o
+                .stream()
+                .expect("an observer that opens a stream names it in RunObserver::STREAM");
+            self.open.push((o, name, s));
+        }
+    }
+
+    /// `o`'s stream, if it has one in this run.
+    pub(super) fn get(&mut self, o: Observer) -> Option<&mut CsvStream> {
+        self.open.iter_mut().find(|e| e.0 == o).map(|e| &mut e.2)
+    }
+
+    pub(super) fn has(&self, o: Observer) -> bool {
+        self.open.iter().any(|e| e.0 == o)
+    }
+
+    /// Each stream's length after a flush, by file name (what a checkpoint records).
     pub(super) fn lengths(&mut self) -> std::io::Result<BTreeMap<String, u64>> {
         let mut m = BTreeMap::new();
-        m.insert("thermo.csv".into(), self.thermo.sync()?);
-        if let Some(t) = self.tether.as_mut() {
-            m.insert("tether.csv".into(), t.sync()?);
-        }
-        if let Some(t) = self.dump.as_mut() {
-            m.insert("dump.lammpstrj".into(), t.sync()?);
-        }
-        if let Some(t) = self.contacts.as_mut() {
-            m.insert("contacts.dump".into(), t.sync()?);
+        for (_, name, s) in &mut self.open {
+            m.insert((*name).to_string(), s.sync()?);
         }
         Ok(m)
     }

@@ -4,18 +4,62 @@
 //! intruder's names (what the lift evaluation and the adaptive stop read), the smallest
 //! surface gap (periodic minimum image), then every intruder's height and spring force.
 
-use super::streams::header_comments;
-use super::{RunError, RunOptions, io};
+use super::RunObserver;
+use crate::app::run::streams::header_comments;
+use crate::app::run::{RunError, RunOptions, Runner, io};
 use crate::output::csv::CsvStream;
 use crate::scene::schema::Scene;
+use crate::schedule::{Cadence, Needs};
 use crate::sim::Sim;
 
+/// The `tether.csv` row: every `output.tether_every` steps, with an intruder.
+pub(in crate::app::run) struct TetherRow;
+
+impl RunObserver for TetherRow {
+    const STREAM: Option<&'static str> = Some("tether.csv");
+
+    fn declare(r: &Runner) -> Option<(Cadence, Needs)> {
+        (r.streams.has(super::Observer::TetherRow) && r.sim.intruder_slot().is_some()).then(|| {
+            (
+                Cadence::every(r.scene.output.tether_every),
+                Needs::STEP_RESULTS,
+            )
+        })
+    }
+
+    fn create(scene: &Scene, sim: &Sim, opts: &RunOptions) -> Result<Option<CsvStream>, RunError> {
+        create(scene, sim, opts)
+    }
+
+    fn reopen(
+        _scene: &Scene,
+        sim: &Sim,
+        opts: &RunOptions,
+        len: u64,
+    ) -> Result<Option<CsvStream>, RunError> {
+        reopen(sim, opts, len)
+    }
+
+    /// The height the spring force was computed at (x may already be drifted).
+    fn run(r: &mut Runner) -> Result<(), RunError> {
+        let row = if r.sim.tethers.len() == 1 {
+            vec![
+                format!("{:.10e}", r.sim.time()),
+                format!("{:e}", r.sim.tether_y),
+                format!("{:e}", r.sim.spring_force),
+            ]
+        } else {
+            lattice_tether_row(&r.sim)
+        };
+        match r.streams.get(super::Observer::TetherRow) {
+            Some(t) => t.row(&row).map_err(io("writing tether.csv")),
+            None => Ok(()),
+        }
+    }
+}
+
 /// Create `tether.csv` with its header when the scene has an intruder (or a lattice).
-pub(super) fn create(
-    scene: &Scene,
-    sim: &Sim,
-    opts: &RunOptions,
-) -> Result<Option<CsvStream>, RunError> {
+fn create(scene: &Scene, sim: &Sim, opts: &RunOptions) -> Result<Option<CsvStream>, RunError> {
     let s = if sim.tethers.len() > 1 {
         Some(
             CsvStream::create(
@@ -56,16 +100,12 @@ pub(super) fn create(
 }
 
 /// Reopen `tether.csv`, cut back to its checkpointed length.
-pub(super) fn reopen(
-    sim: &Sim,
-    opts: &RunOptions,
-    len: &dyn Fn(&str) -> u64,
-) -> Result<Option<CsvStream>, RunError> {
+fn reopen(sim: &Sim, opts: &RunOptions, len: u64) -> Result<Option<CsvStream>, RunError> {
     let s = if sim.tethers.is_empty() {
         None
     } else {
         Some(
-            CsvStream::resume(&opts.out.join("tether.csv"), len("tether.csv"))
+            CsvStream::resume(&opts.out.join("tether.csv"), len)
                 .map_err(io("reopening tether.csv"))?,
         )
     };
@@ -116,7 +156,7 @@ fn lattice_tether_header(scene: &Scene, sim: &Sim) -> Vec<String> {
 }
 
 /// One row of a lattice's tether.csv (see [`lattice_tether_columns`]).
-pub(super) fn lattice_tether_row(sim: &Sim) -> Vec<String> {
+fn lattice_tether_row(sim: &Sim) -> Vec<String> {
     let each = &sim.tether_each;
     let n = each.len().max(1) as f64;
     let (fs, y) = each

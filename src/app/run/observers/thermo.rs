@@ -2,11 +2,53 @@
 //! time, kinetic energy (translational + rotational), mean u_x, number of contacts and the
 //! largest overlap over the smaller diameter of its pair.
 
-use super::streams::header_comments;
-use super::{RunError, RunOptions, io};
+use super::RunObserver;
+use crate::app::run::streams::header_comments;
+use crate::app::run::{RunError, RunOptions, Runner, io};
 use crate::output::csv::CsvStream;
 use crate::scene::schema::Scene;
+use crate::schedule::{Cadence, Needs};
 use crate::sim::Sim;
+
+/// The `thermo.csv` row: every `output.thermo_every` steps.
+pub(in crate::app::run) struct Thermo;
+
+impl RunObserver for Thermo {
+    const STREAM: Option<&'static str> = Some("thermo.csv");
+
+    fn declare(r: &Runner) -> Option<(Cadence, Needs)> {
+        Some((
+            Cadence::every(r.scene.output.thermo_every),
+            Needs::STATE_AND_CONTACTS,
+        ))
+    }
+
+    /// `thermo.csv` with its header and the initial state (step 0) as its first row.
+    fn create(scene: &Scene, sim: &Sim, opts: &RunOptions) -> Result<Option<CsvStream>, RunError> {
+        let mut s = create(scene, sim, opts)?;
+        s.row(&thermo_row(sim)).map_err(io("writing thermo.csv"))?;
+        Ok(Some(s))
+    }
+
+    fn reopen(
+        _scene: &Scene,
+        _sim: &Sim,
+        opts: &RunOptions,
+        len: u64,
+    ) -> Result<Option<CsvStream>, RunError> {
+        let s = CsvStream::resume(&opts.out.join("thermo.csv"), len)
+            .map_err(io("reopening thermo.csv"))?;
+        Ok(Some(s))
+    }
+
+    fn run(r: &mut Runner) -> Result<(), RunError> {
+        let row = thermo_row(&r.sim);
+        match r.streams.get(super::Observer::Thermo) {
+            Some(t) => t.row(&row).map_err(io("writing thermo.csv")),
+            None => Ok(()),
+        }
+    }
+}
 
 fn thermo_columns() -> [&'static str; 6] {
     [
@@ -19,7 +61,7 @@ fn thermo_columns() -> [&'static str; 6] {
     ]
 }
 
-pub(super) fn thermo_row(sim: &Sim) -> Vec<String> {
+fn thermo_row(sim: &Sim) -> Vec<String> {
     let st = &sim.state;
     let ke = st.kinetic_energy(&sim.model);
     let ux = st.kin.iter().map(|k| k.v.x).sum::<f64>() / st.n().max(1) as f64;
@@ -35,7 +77,7 @@ pub(super) fn thermo_row(sim: &Sim) -> Vec<String> {
 }
 
 /// Create `thermo.csv` with its header.
-pub(super) fn create(scene: &Scene, sim: &Sim, opts: &RunOptions) -> Result<CsvStream, RunError> {
+fn create(scene: &Scene, sim: &Sim, opts: &RunOptions) -> Result<CsvStream, RunError> {
     let cols = thermo_columns();
     let s = CsvStream::create(
         &opts.out.join("thermo.csv"),
@@ -62,12 +104,5 @@ pub(super) fn create(scene: &Scene, sim: &Sim, opts: &RunOptions) -> Result<CsvS
         &cols,
     )
     .map_err(io("creating thermo.csv"))?;
-    Ok(s)
-}
-
-/// Reopen `thermo.csv`, cut back to its checkpointed length.
-pub(super) fn reopen(opts: &RunOptions, len: &dyn Fn(&str) -> u64) -> Result<CsvStream, RunError> {
-    let s = CsvStream::resume(&opts.out.join("thermo.csv"), len("thermo.csv"))
-        .map_err(io("reopening thermo.csv"))?;
     Ok(s)
 }

@@ -1,0 +1,15 @@
+//! The adaptive stop (`time.until_se`, [`crate::app::adaptive_stop::StopRule`]): the lift SE
+//! against its target at fixed step multiples only, so that a resumed or requeued case stops
+//! at the step an uninterrupted one does. The step loop runs it, since it may end the run.
+
+use super::RunObserver;
+use crate::app::run::Runner;
+use crate::schedule::{Cadence, Needs};
+
+pub(in crate::app::run) struct AdaptiveStop;
+
+impl RunObserver for AdaptiveStop {
+    fn declare(r: &Runner) -> Option<(Cadence, Needs)> {
+        Some((r.stop.as_ref()?.cadence(), Needs::STATE))
+    }
+}
