@@ -3,6 +3,7 @@
 //! combination), and the sweep over intruder sizes, densities, angles and heights.
 
 pub mod delta_p;
+pub mod density_fit;
 pub mod experiment;
 pub mod intruder_cell;
 pub mod models;

@@ -206,6 +206,14 @@ pub fn plot_sweep(out: &Path, rs: &[LiftResult]) -> Result<Vec<String>, String> 
         ds.sort_by(f64::total_cmp);
         ds.dedup();
         let colours = [MODEL, JING, VDV, DEM];
+        let all: Vec<&LiftResult> = rs.iter().collect();
+        let fits = crate::lift::density_fit::density_fits(&all);
+        crate::output::atomic::write_atomic(
+            &out.join("fig12_density_fit.csv"),
+            crate::lift::density_fit::density_fits_csv(&fits).as_bytes(),
+        )
+        .map_err(|e| format!("writing fig12_density_fit.csv: {e}"))?;
+        files.push("fig12_density_fit.csv".into());
         let mut series = vec![];
         for (k, &d) in ds.iter().enumerate() {
             let c = colours[k % colours.len()];
@@ -222,6 +230,22 @@ pub fn plot_sweep(out: &Path, rs: &[LiftResult]) -> Result<Vec<String>, String> 
                 color: c,
                 filled: true,
             });
+            // the DEM's own line through the origin (crate::lift::density_fit)
+            if let Some(f) = fits.iter().find(|f| (f.d_over_dp - d).abs() < 1e-9) {
+                let hi = sel
+                    .iter()
+                    .map(|r| 1.0 / r.rho_i_over_rho_p)
+                    .fold(0.0, f64::max);
+                series.push(Series::Line {
+                    label: format!(
+                        "DEM fit L = s ρ_p/ρ_I, s = {:.3} ± {:.3} (χ² p = {:.2})",
+                        f.slope, f.slope_se, f.p_value
+                    ),
+                    xy: vec![(0.0, 0.0), (hi, f.slope * hi)],
+                    color: c,
+                    dashed: false,
+                });
+            }
             // the line of Eq. (33) through the mean measured exponent of this size
             let xs: Vec<f64> = sel
                 .iter()
@@ -275,24 +299,43 @@ pub fn plot_sweep(out: &Path, rs: &[LiftResult]) -> Result<Vec<String>, String> 
                 dashed: false,
             },
             Series::Points {
-                label: "DEM: rises (L > 1)".into(),
+                label: "DEM: rises (L − 2 SE > 1)".into(),
                 xy: rs
                     .iter()
-                    .filter(|r| r.lift > 1.0)
+                    .filter(|r| r.lift - 2.0 * r.lift_se > 1.0)
                     .map(|r| (r.d_over_dp, r.rho_i_over_rho_p, 0.0))
                     .collect(),
                 color: MODEL,
                 filled: true,
             },
             Series::Points {
-                label: "DEM: sinks (L < 1)".into(),
+                label: "DEM: sinks (L + 2 SE < 1)".into(),
                 xy: rs
                     .iter()
-                    .filter(|r| r.lift <= 1.0)
+                    .filter(|r| r.lift + 2.0 * r.lift_se < 1.0)
                     .map(|r| (r.d_over_dp, r.rho_i_over_rho_p, 0.0))
                     .collect(),
                 color: JING,
                 filled: false,
+            },
+            Series::Points {
+                label: "DEM: neither within 2 SE".into(),
+                xy: rs
+                    .iter()
+                    .filter(|r| (r.lift - 1.0).abs() <= 2.0 * r.lift_se)
+                    .map(|r| (r.d_over_dp, r.rho_i_over_rho_p, 0.0))
+                    .collect(),
+                color: VDV,
+                filled: false,
+            },
+            Series::Points {
+                label: "DEM neutral ρ_I/ρ_p (Fig. 12 fit), ± SE".into(),
+                xy: crate::lift::density_fit::density_fits(&rs.iter().collect::<Vec<_>>())
+                    .iter()
+                    .map(|f| (f.d_over_dp, f.slope, f.slope_se))
+                    .collect(),
+                color: DEM,
+                filled: true,
             },
         ];
         draw(

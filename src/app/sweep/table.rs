@@ -233,6 +233,12 @@ pub fn write_table(
             pts.len()
         );
     }
+    for f in crate::lift::density_fit::density_fits(&rs) {
+        s += &format!(
+            "# Fig. 12 weighted fit through the origin at d_I/d_p = {}, theta = {} deg, y0 = {} m over {} density ratios: lift = s rho_p/rho_I, s = neutral rho_I/rho_p = {:.4} +- {:.4}, chi2 = {:.2} on {} dof, p = {:.3}\n",
+            f.d_over_dp, f.theta_deg, f.y0_m, f.n, f.slope, f.slope_se, f.chi2, f.dof, f.p_value
+        );
+    }
     write_atomic(&out.join("sweep.csv"), s.as_bytes())?;
     let mut t = format!(
         "# granlift {} sweep {}: the seeds of each case combined\n",
