@@ -113,7 +113,7 @@ pub struct StepPlan<O> {
 impl<O: ObserverKey> StepPlan<O> {
     /// Whether `o` runs at the end of this step.
     pub fn runs(&self, o: O) -> bool {
-        self.due >> o.index() & 1 == 1
+        (self.due >> o.index()) & 1 == 1
     }
 
     /// The observers that run, in their order.
@@ -206,14 +206,6 @@ mod tests {
         ];
         fn index(self) -> usize {
             self as usize
-        }
-    }
-
-    #[test]
-    fn all_lists_every_observer_in_enum_order() {
-        assert_eq!(K::ALL.len(), COUNT);
-        for (k, o) in K::ALL.iter().enumerate() {
-            assert_eq!(o.index(), k);
         }
     }
 

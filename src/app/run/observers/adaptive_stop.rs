@@ -6,7 +6,7 @@ use super::RunObserver;
 use crate::app::run::Runner;
 use crate::schedule::{Cadence, Needs};
 
-pub(in crate::app::run) struct AdaptiveStop;
+pub(super) struct AdaptiveStop;
 
 impl RunObserver for AdaptiveStop {
     fn declare(r: &Runner) -> Option<(Cadence, Needs)> {

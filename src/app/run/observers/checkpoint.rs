@@ -6,7 +6,7 @@ use super::RunObserver;
 use crate::app::run::Runner;
 use crate::schedule::{Cadence, Needs};
 
-pub(in crate::app::run) struct Checkpoint;
+pub(super) struct Checkpoint;
 
 impl RunObserver for Checkpoint {
     fn declare(_r: &Runner) -> Option<(Cadence, Needs)> {

@@ -11,7 +11,7 @@ use crate::schedule::{Cadence, Needs};
 use crate::sim::Sim;
 
 /// A contact frame (`contacts.dump`).
-pub(in crate::app::run) struct ContactFrames;
+pub(super) struct ContactFrames;
 
 impl RunObserver for ContactFrames {
     const STREAM: Option<&'static str> = Some("contacts.dump");
@@ -35,9 +35,10 @@ impl RunObserver for ContactFrames {
     }
 
     fn run(r: &mut Runner) -> Result<(), RunError> {
-        let frame = crate::output::contacts::frame(&r.sim);
         match r.streams.get(super::Observer::ContactFrames) {
-            Some(c) => c.text(&frame).map_err(io("writing contacts.dump")),
+            Some(c) => c
+                .text(&crate::output::contacts::frame(&r.sim))
+                .map_err(io("writing contacts.dump")),
             None => Ok(()),
         }
     }

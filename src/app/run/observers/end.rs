@@ -5,7 +5,7 @@ use super::RunObserver;
 use crate::app::run::Runner;
 use crate::schedule::{Cadence, Needs};
 
-pub(in crate::app::run) struct End;
+pub(super) struct End;
 
 impl RunObserver for End {
     fn declare(r: &Runner) -> Option<(Cadence, Needs)> {

@@ -10,7 +10,7 @@ use crate::schedule::{Cadence, Needs};
 use crate::sim::Sim;
 
 /// A VTK frame and/or a dump frame.
-pub(in crate::app::run) struct Frames;
+pub(super) struct Frames;
 
 impl RunObserver for Frames {
     const STREAM: Option<&'static str> = Some("dump.lammpstrj");

@@ -8,7 +8,7 @@ use crate::app::run::{RunError, Runner};
 use crate::schedule::{Cadence, Needs};
 use std::time::Instant;
 
-pub(in crate::app::run) struct IntruderCell;
+pub(super) struct IntruderCell;
 
 impl RunObserver for IntruderCell {
     fn declare(r: &Runner) -> Option<(Cadence, Needs)> {

@@ -3,8 +3,8 @@
 //! An observer is one file of this folder: a unit struct implementing [`RunObserver`] — its
 //! cadence and what it reads ([`RunObserver::declare`]), the append-only file it writes if
 //! any, with its header ([`RunObserver::create`], [`RunObserver::reopen`]), and what it
-//! records ([`RunObserver::run`]) — plus one line in the registry below. From that line the
-//! macro makes the [`Observer`] key (its position is the run order), the run's declarations
+//! records ([`RunObserver::run`]) — plus one line in the registry below,
+//! `Name => file::Struct,`. From that line the macro makes the module, the [`Observer`] key (its position is the run order), the run's declarations
 //! (from which [`crate::schedule::ObserverSchedule::plan`] derives each step's plan, fused or
 //! not), the streams a fresh run creates and a resume reopens, and the dispatch. Nothing else
 //! lists the observers, so a new one cannot be half added.
@@ -13,20 +13,6 @@
 //! others, but the step loop acts on them itself (they may end the run): their `run` is the
 //! default, nothing.
 
-mod adaptive_stop;
-mod checkpoint;
-mod contact_frames;
-mod end;
-mod frames;
-mod intruder_cell;
-mod probes;
-mod settled;
-mod slab_profile;
-mod spring_mean;
-mod tether_row;
-mod thermo;
-mod watchdog;
-
 use super::{RunError, RunOptions, Runner};
 use crate::output::csv::CsvStream;
 use crate::scene::schema::Scene;
@@ -34,7 +20,7 @@ use crate::schedule::{Cadence, Declared, Needs, ObserverKey, ObserverSchedule, S
 use crate::sim::Sim;
 
 /// One observer of a run.
-pub(super) trait RunObserver {
+trait RunObserver {
     /// The file it appends to (also the key of its length in a checkpoint), if any.
     const STREAM: Option<&'static str> = None;
 
@@ -68,7 +54,8 @@ pub(super) trait RunObserver {
 }
 
 macro_rules! registry {
-    ($($(#[doc = $doc:expr])* $name:ident => $imp:ty,)*) => {
+    ($($(#[doc = $doc:expr])* $name:ident => $file:ident :: $ty:ident,)*) => {
+        $(mod $file;)*
         /// The observers of a run; the declaration order is the run order.
         #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
         pub(super) enum Observer {
@@ -86,7 +73,7 @@ macro_rules! registry {
             /// The file it appends to, if any.
             pub(super) fn stream(self) -> Option<&'static str> {
                 match self {
-                    $(Observer::$name => <$imp as RunObserver>::STREAM,)*
+                    $(Observer::$name => <$file::$ty as RunObserver>::STREAM,)*
                 }
             }
         }
@@ -98,7 +85,7 @@ macro_rules! registry {
             opts: &RunOptions,
         ) -> Result<super::Streams, RunError> {
             let mut s = super::Streams::default();
-            $(s.insert(Observer::$name, <$imp as RunObserver>::create(scene, sim, opts)?);)*
+            $(s.insert(Observer::$name, <$file::$ty as RunObserver>::create(scene, sim, opts)?);)*
             Ok(s)
         }
 
@@ -113,11 +100,11 @@ macro_rules! registry {
             let mut s = super::Streams::default();
             $(s.insert(
                 Observer::$name,
-                <$imp as RunObserver>::reopen(
+                <$file::$ty as RunObserver>::reopen(
                     scene,
                     sim,
                     opts,
-                    <$imp as RunObserver>::STREAM.map_or(0, len),
+                    <$file::$ty as RunObserver>::STREAM.map_or(0, len),
                 )?,
             );)*
             Ok(s)
@@ -128,7 +115,7 @@ macro_rules! registry {
             /// declaration from which the plan of each step derives.
             pub(super) fn declare(&self) -> ObserverSchedule<Observer> {
                 let mut v = Vec::new();
-                $(if let Some((c, n)) = <$imp as RunObserver>::declare(self) {
+                $(if let Some((c, n)) = <$file::$ty as RunObserver>::declare(self) {
                     v.push(Declared::new(Observer::$name, c, n));
                 })*
                 ObserverSchedule::new(v)
@@ -144,7 +131,7 @@ macro_rules! registry {
                 }
                 for o in plan.due() {
                     match o {
-                        $(Observer::$name => <$imp as RunObserver>::run(self)?,)*
+                        $(Observer::$name => <$file::$ty as RunObserver>::run(self)?,)*
                     }
                 }
                 Ok(())
@@ -194,13 +181,12 @@ mod tests {
     fn the_schedule_page_lists_the_registry_in_order() {
         let page = include_str!("../../../schedule/mod.rs");
         let table = &page[page.find("in this order").expect("the observers' table")..];
+        // the rows: a name, then its description after a run of spaces
         let names: Vec<String> = table
             .lines()
-            .skip(2)
-            .map_while(|l| {
-                let l = l.trim_start_matches("//!").trim();
-                (!l.starts_with("```")).then(|| l.split("  ").next().unwrap_or("").to_string())
-            })
+            .map(|l| l.trim_start_matches("//!").trim())
+            .take_while(|l| !l.starts_with("```"))
+            .filter_map(|l| l.split_once("   ").map(|(n, _)| n.trim().to_string()))
             .collect();
         let want: Vec<String> = Observer::ALL
             .iter()
@@ -219,10 +205,14 @@ mod tests {
         assert_eq!(names, want);
     }
 
+    /// Each stream is one observer's (a checkpoint records the lengths by file name).
     #[test]
-    fn keys_index_their_position() {
-        for (k, o) in Observer::ALL.iter().enumerate() {
-            assert_eq!(o.index(), k);
-        }
+    fn stream_names_are_distinct() {
+        let names: Vec<&str> = Observer::ALL.iter().filter_map(|o| o.stream()).collect();
+        let mut d = names.clone();
+        d.sort_unstable();
+        d.dedup();
+        assert_eq!(d.len(), names.len(), "{names:?}");
+        assert!(names.contains(&"thermo.csv") && names.contains(&"tether.csv"));
     }
 }

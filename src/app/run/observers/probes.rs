@@ -7,7 +7,7 @@ use crate::app::run::{RunError, Runner};
 use crate::schedule::{Cadence, Needs};
 use std::time::Instant;
 
-pub(in crate::app::run) struct Probes;
+pub(super) struct Probes;
 
 impl RunObserver for Probes {
     fn declare(r: &Runner) -> Option<(Cadence, Needs)> {

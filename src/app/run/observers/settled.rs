@@ -7,7 +7,7 @@ use crate::app::run::{RunError, Runner, base_floor};
 use crate::probe::slab::surface_and_bulk;
 use crate::schedule::{Cadence, Needs};
 
-pub(in crate::app::run) struct Settled;
+pub(super) struct Settled;
 
 impl RunObserver for Settled {
     fn declare(r: &Runner) -> Option<(Cadence, Needs)> {

@@ -6,7 +6,7 @@ use super::RunObserver;
 use crate::app::run::{RunError, Runner};
 use crate::schedule::{Cadence, Needs};
 
-pub(in crate::app::run) struct SlabProfile;
+pub(super) struct SlabProfile;
 
 impl RunObserver for SlabProfile {
     fn declare(r: &Runner) -> Option<(Cadence, Needs)> {

@@ -6,7 +6,7 @@ use super::RunObserver;
 use crate::app::run::{RunError, Runner};
 use crate::schedule::{Cadence, Needs};
 
-pub(in crate::app::run) struct SpringMean;
+pub(super) struct SpringMean;
 
 impl RunObserver for SpringMean {
     fn declare(r: &Runner) -> Option<(Cadence, Needs)> {

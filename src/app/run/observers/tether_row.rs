@@ -13,7 +13,7 @@ use crate::schedule::{Cadence, Needs};
 use crate::sim::Sim;
 
 /// The `tether.csv` row: every `output.tether_every` steps, with an intruder.
-pub(in crate::app::run) struct TetherRow;
+pub(super) struct TetherRow;
 
 impl RunObserver for TetherRow {
     const STREAM: Option<&'static str> = Some("tether.csv");
@@ -40,9 +40,9 @@ impl RunObserver for TetherRow {
         reopen(sim, opts, len)
     }
 
-    /// The height the spring force was computed at (x may already be drifted).
     fn run(r: &mut Runner) -> Result<(), RunError> {
         let row = if r.sim.tethers.len() == 1 {
+            // the height the spring force was computed at (x may already be drifted)
             vec![
                 format!("{:.10e}", r.sim.time()),
                 format!("{:e}", r.sim.tether_y),

@@ -11,7 +11,7 @@ use crate::schedule::{Cadence, Needs};
 use crate::sim::Sim;
 
 /// The `thermo.csv` row: every `output.thermo_every` steps.
-pub(in crate::app::run) struct Thermo;
+pub(super) struct Thermo;
 
 impl RunObserver for Thermo {
     const STREAM: Option<&'static str> = Some("thermo.csv");

@@ -6,7 +6,7 @@ use super::RunObserver;
 use crate::app::run::Runner;
 use crate::schedule::{Cadence, Needs};
 
-pub(in crate::app::run) struct Watchdog;
+pub(super) struct Watchdog;
 
 impl RunObserver for Watchdog {
     fn declare(r: &Runner) -> Option<(Cadence, Needs)> {
