@@ -65,3 +65,110 @@ fn a_tiled_flow_moves_like_its_source_tile() {
     assert!(worst < 1e-9, "copies drifted apart by {worst:e} m");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `run --tile-from`: a wide scene runs from the tiled state (all the copies, time from 0, no
+/// settling), and resumes with the same option (the tiled scene is rebuilt identically, so
+/// the checkpoint's scene hash matches).
+#[test]
+fn run_tile_from_runs_and_resumes_the_tiled_state() {
+    let dir = std::env::temp_dir().join(format!("granlift-test-{}-tilerun", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let bin = env!("CARGO_BIN_EXE_granlift");
+    let src = dir.join("src");
+    let o = Command::new(bin)
+        .current_dir(root)
+        .args([
+            "run",
+            "scenes/quick.ron",
+            "--quiet",
+            "--duration",
+            "0.32",
+            "--out",
+        ])
+        .arg(&src)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(root.join("scenes/quick.ron"))
+        .unwrap()
+        .replace("Domain(lx: 0.05, lz: 0.05)", "Domain(lx: 0.1, lz: 0.05)");
+    let big = dir.join("wide.ron");
+    std::fs::write(&big, text).unwrap();
+    let run = |out: &Path, extra: &[&str]| {
+        Command::new(bin)
+            .current_dir(root)
+            .arg("run")
+            .arg(&big)
+            .arg("--tile-from")
+            .arg(&src)
+            .args(["--quiet", "--threads", "1", "--out"])
+            .arg(out)
+            .args([
+                "--set",
+                "time.duration=0.003",
+                "--set",
+                "output.profiles.start=0.001",
+                "--set",
+                "probes.profiles.start=0.001",
+                "--set",
+                "probes.point.start=0.001",
+            ])
+            .args(extra)
+            .output()
+            .unwrap()
+    };
+    let whole = dir.join("whole");
+    let o = run(&whole, &[]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(whole.join("summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(summary["steps"], 300, "{summary}");
+    assert_eq!(summary["particles"], 4000, "two tiles of 2,000: {summary}");
+    // interrupted and resumed: the same thermo as the whole run
+    let split = dir.join("split");
+    let o = run(&split, &["--stop-after-steps", "120"]);
+    assert!(
+        !o.status.success(),
+        "the interrupted run reports its interruption"
+    );
+    let o = run(&split, &["--resume"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let rows = |d: &Path| {
+        std::fs::read_to_string(d.join("thermo.csv"))
+            .unwrap()
+            .lines()
+            .filter(|l| !l.starts_with('#'))
+            .map(String::from)
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(rows(&whole), rows(&split));
+    // without the option the wide scene would pack and settle its own bed: a resume without it
+    // is refused (the scene differs from the checkpoint's)
+    let o = Command::new(bin)
+        .current_dir(root)
+        .arg("run")
+        .arg(&big)
+        .args(["--quiet", "--resume", "--out"])
+        .arg(&split)
+        .args([
+            "--set",
+            "time.duration=0.003",
+            "--set",
+            "output.profiles.start=0.001",
+            "--set",
+            "probes.profiles.start=0.001",
+            "--set",
+            "probes.point.start=0.001",
+        ])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success() && err.contains("the scene differs"),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -75,6 +75,12 @@ pub enum Command {
         /// Start from the final state of another run (its folder or checkpoint file).
         #[arg(long)]
         from: Option<PathBuf>,
+        /// Start from a smaller intruder-free run's state tiled over this scene's wider box
+        /// (e.g. scenes/scaling/chute_64k.ron from a developed chute25 run): the particles'
+        /// positions and velocities replicated, contact histories not; time starts at 0 and
+        /// there is no settling. Give the same option again with `--resume`.
+        #[arg(long, conflicts_with = "from")]
+        tile_from: Option<PathBuf>,
         #[command(flatten)]
         args: SceneArgs,
     },

@@ -200,6 +200,7 @@ pub fn execute(command: Command) -> Result<(), Failure> {
             force,
             stop_after_steps,
             from,
+            tile_from,
             args,
         } => {
             // a short --duration may end a run before its averaging windows start (smoke
@@ -211,11 +212,14 @@ pub fn execute(command: Command) -> Result<(), Failure> {
                     "--duration must be a positive number of seconds, found {d}; allowed: (0, 1e15) s"
                 )));
             }
-            let (s, warnings) = load(&scene, &args.load_options())?;
+            let (mut s, warnings) = load(&scene, &args.load_options())?;
             if !quiet {
                 for w in &warnings {
                     eprintln!("{w}");
                 }
+            }
+            if let Some(src) = &tile_from {
+                s = tile::tiled_scene(&s, src).map_err(Failure::input)?;
             }
             let opts = run::RunOptions {
                 out: out.unwrap_or_else(|| default_out(&scene, "run")),
