@@ -32,6 +32,10 @@ fn speed_error_report_has_every_setting_and_restitution_error_grows_with_dt() {
             "--quiet",
             "--average",
             "0.01",
+            "--lift-average",
+            "0.02",
+            "--lift-sizes",
+            "8",
             "--scene",
         ])
         .arg(&scene)
@@ -78,6 +82,26 @@ fn speed_error_report_has_every_setting_and_restitution_error_grows_with_dt() {
         );
     }
     assert!(md.contains("median of 3 timed runs"), "{md}");
+    // the lift column and its error against the first row, with the combined SE and z
+    assert!(
+        md.contains("| lift d=8 ± SE (T/τ) | Δlift d=8 ± SE (z) |"),
+        "{md}"
+    );
+    let lift = |c: &str| -> (f64, f64) {
+        let (m, rest) = c.split_once(" ± ").unwrap();
+        let se = rest.split(' ').next().unwrap();
+        (m.parse().unwrap(), se.parse().unwrap())
+    };
+    let (l0, s0) = lift(&rows[0][13]);
+    assert_eq!(rows[0][14], "(reference)");
+    for r in &rows[1..] {
+        let (l, s) = lift(&r[13]);
+        let (d, c) = lift(&r[14]);
+        // the printed figures are rounded to 3 decimals
+        assert!((d - (l - l0)).abs() < 2e-3, "{}: {d} vs {l} - {l0}", r[1]);
+        assert!((c - s.hypot(s0)).abs() < 2e-3, "{}: {c}", r[1]);
+        assert!(s > 0.0 && s.is_finite());
+    }
     let fine = e("dt 1e-5 s, velocity Verlet, skin 2 mm");
     let coarse = e("dt 5e-5 s, velocity Verlet, skin 2 mm");
     assert!(fine < 2e-3, "restitution error at dt = 1e-5 s: {fine}");
@@ -86,4 +110,32 @@ fn speed_error_report_has_every_setting_and_restitution_error_grows_with_dt() {
         "error at 5e-5 s {coarse} vs 1e-5 s {fine}"
     );
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Bad input to the report: a lift size that does not fit the box, a non-positive average.
+#[test]
+fn speed_error_report_refuses_bad_settings() {
+    for args in [
+        ["--lift-sizes", "12"],
+        ["--lift-average", "0"],
+        ["--average", "nan"],
+    ] {
+        let o = Command::new(env!("CARGO_BIN_EXE_granlift"))
+            .args([
+                "report",
+                "speed-error",
+                "--quiet",
+                "--out",
+                "/nonexistent-dir",
+            ])
+            .args(args)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains("allowed") || err.contains("must be in"),
+            "{err}"
+        );
+    }
 }

@@ -173,9 +173,15 @@ pub enum Command {
         /// Output folder.
         #[arg(long, default_value = "docs")]
         out: PathBuf,
-        /// Averaging time of each profile and lift measurement [s of simulated time].
+        /// Averaging time of each profile measurement [s of simulated time].
         #[arg(long, default_value_t = 2.0)]
         average: f64,
+        /// Averaging time of each lift measurement [s] (default: `--average`).
+        #[arg(long)]
+        lift_average: Option<f64>,
+        /// The intruder sizes d_I/d_p of the lift columns, comma-separated.
+        #[arg(long, value_delimiter = ',', default_values_t = [2.0, 8.0])]
+        lift_sizes: Vec<f64>,
         #[arg(long)]
         quiet: bool,
     },

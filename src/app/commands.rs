@@ -78,6 +78,8 @@ pub fn execute(command: Command) -> Result<(), Failure> {
             scene,
             out,
             average,
+            lift_average,
+            lift_sizes,
             quiet,
         } => {
             if what != "speed-error" {
@@ -85,7 +87,13 @@ pub fn execute(command: Command) -> Result<(), Failure> {
                     "unknown report `{what}`; available: speed-error"
                 )));
             }
-            speed_error::report(&scene, &out, average, quiet).map_err(Failure::error)?;
+            let plan = speed_error::Plan {
+                average,
+                lift_average: lift_average.unwrap_or(average),
+                lift_sizes,
+            };
+            plan.check().map_err(Failure::input)?;
+            speed_error::report(&scene, &out, &plan, quiet).map_err(Failure::error)?;
             println!("{}", out.join("speed-vs-error.md").display());
             Ok(())
         }
@@ -381,6 +389,8 @@ mod tests {
             scene: "x.ron".into(),
             out: "docs".into(),
             average: 1.0,
+            lift_average: None,
+            lift_sizes: vec![8.0],
             quiet: true,
         })
         .unwrap_err();

@@ -7,8 +7,12 @@
 //!   mean and largest |e − e_exact| (e_exact = 0.880034);
 //! - profiles: bulk φ, mean u_x and the CG pressure at mid-height, averaged over `average`
 //!   seconds (default 2 s) sampled every 5 ms;
-//! - lift: F_lift/(m_I g_y) of d_I = 2 d_p and 8 d_p intruders inserted into the same state,
-//!   averaged over `average` seconds after 0.2 s (0.1 × `average` if shorter; with its block-averaging standard error);
+//! - lift: F_lift/(m_I g_y) of intruders of the given sizes (default d_I = 2 d_p and 8 d_p)
+//!   inserted into the same state, averaged over `lift_average` seconds after
+//!   0.1 × `lift_average` (at least 5 ms, at most 1 s), with the standard error of
+//!   [`crate::lift::stats::average`] (integrated autocorrelation time, block cross-check) and
+//!   T/τ; the error of a setting is its lift minus the first row's, with the combined SE of
+//!   the two independent runs (the error bar on the error) and z = Δ/SE;
 //! - wall time of the profile run (its sampling included);
 //! - particle-steps/s: the median of [`TIMING_ROUNDS`] timed runs per setting of up to
 //!   [`TIMING_STEPS`] steps without sampling, from the developed state after up to
@@ -22,7 +26,6 @@
 //! (summation order) and show the statistical noise floor of these short averages.
 
 use crate::app::median::median;
-use crate::lift::stats::block_average;
 use crate::output::checkpoint::{Checkpoint, CheckpointMeta};
 use crate::probe::cg_profiles::plane_grid;
 use crate::probe::frame::frame_of;
@@ -59,8 +62,8 @@ pub struct Row {
     pub phi: f64,
     pub ux: f64,
     pub p_mid: f64,
-    pub lift2: (f64, f64),
-    pub lift8: (f64, f64),
+    /// Per lift size: (lift, SE, T/τ).
+    pub lifts: Vec<(f64, f64, f64)>,
     pub wall_s: f64,
     pub psps: f64,
     /// particle-steps/s × dt / 1e-5 s: simulated particle-time per wall time, in the units
@@ -197,13 +200,14 @@ fn profile_run(
     Ok((phi, ux, p_sum / p_n.max(1) as f64, wall))
 }
 
+/// The lift of a d_I = `d_over_dp` d_p intruder under setting `s`: (lift, SE, T/τ).
 fn lift_run(
     base: &Scene,
     ck: &Checkpoint,
     s: Setting,
     d_over_dp: f64,
     average: f64,
-) -> Result<(f64, f64), String> {
+) -> Result<(f64, f64, f64), String> {
     let mut scene = scene_with(base, s);
     scene.intruder = Some(Intruder {
         diameter: 0.005 * d_over_dp,
@@ -215,8 +219,8 @@ fn lift_run(
         lattice: None,
     });
     let mut sim = Sim::warm_start(scene, ck).map_err(|e| e.0)?;
-    // re-equilibration after the insertion: 0.2 s, less for very short averages (tests)
-    let skip = ((0.1 * average).clamp(0.005, 0.2) / s.dt).round() as u64;
+    // re-equilibration after the insertion: a tenth of the average, 5 ms to 1 s
+    let skip = ((0.1 * average).clamp(0.005, 1.0) / s.dt).round() as u64;
     let steps = skip + (average / s.dt).round() as u64;
     let every = ((1e-4 / s.dt).round() as u64).max(1);
     let mut fs = vec![];
@@ -228,8 +232,8 @@ fn lift_run(
     }
     let d = 0.005 * d_over_dp;
     let weight = 2500.0 * std::f64::consts::PI * d * d * d / 6.0 * sim.model.gravity.y.abs();
-    let (m, se, _, _) = block_average(&fs).ok_or("too few samples")?;
-    Ok((1.0 - m / weight, se / weight))
+    let a = crate::lift::stats::average(&fs, every as f64 * s.dt).ok_or("too few samples")?;
+    Ok((1.0 - a.mean / weight, a.se / weight, a.t_over_tau))
 }
 
 /// Untimed and timed steps of a timed run of setting `s` (see [`TIMING_STEPS`]).
@@ -255,12 +259,45 @@ fn timed_rate(base: &Scene, ck: &Checkpoint, s: Setting, average: f64) -> Result
 }
 
 /// Run the report; writes `<out>/speed-vs-error.md` and `<out>/speed-vs-error.svg`.
-pub fn report(base_path: &Path, out: &Path, average: f64, quiet: bool) -> Result<Vec<Row>, String> {
-    if !(average > 0.0 && average.is_finite()) {
-        return Err(format!(
-            "--average must be a positive number of seconds, found {average}"
-        ));
+/// What the report measures: `average` [s] of each profile run, `lift_average` [s] of each
+/// lift run, `lift_sizes` the intruders' d_I/d_p.
+#[derive(Debug, Clone)]
+pub struct Plan {
+    pub average: f64,
+    pub lift_average: f64,
+    pub lift_sizes: Vec<f64>,
+}
+
+impl Plan {
+    /// Bad input: an averaging time that is not a positive finite number of seconds, an
+    /// intruder size outside [0.5, 9] d_p (the chute's box is 10 d_p wide).
+    pub fn check(&self) -> Result<(), String> {
+        for (what, v) in [
+            ("--average", self.average),
+            ("--lift-average", self.lift_average),
+        ] {
+            if !(v > 0.0 && v.is_finite() && v < 1e6) {
+                return Err(format!(
+                    "{what} must be a positive number of seconds, found {v}; allowed: (0, 1e6) s"
+                ));
+            }
+        }
+        match self
+            .lift_sizes
+            .iter()
+            .find(|d| !(d.is_finite() && **d >= 0.5 && **d <= 9.0))
+        {
+            Some(d) => Err(format!(
+                "--lift-sizes: d_I/d_p must be in [0.5, 9] (the intruder must fit the chute's box), found {d}"
+            )),
+            None => Ok(()),
+        }
     }
+}
+
+pub fn report(base_path: &Path, out: &Path, plan: &Plan, quiet: bool) -> Result<Vec<Row>, String> {
+    plan.check()?;
+    let average = plan.average;
     let (base, _, _) = crate::scene::load(base_path).map_err(|e| e.message)?;
     if !quiet {
         eprintln!(
@@ -318,8 +355,9 @@ pub fn report(base_path: &Path, out: &Path, average: f64, quiet: bool) -> Result
             r.e_max_err = ex;
             let (phi, ux, p, wall) = profile_run(&base, &ck, s, average)?;
             (r.phi, r.ux, r.p_mid, r.wall_s) = (phi, ux, p, wall);
-            r.lift2 = lift_run(&base, &ck, s, 2.0, average)?;
-            r.lift8 = lift_run(&base, &ck, s, 8.0, average)?;
+            for &d in &plan.lift_sizes {
+                r.lifts.push(lift_run(&base, &ck, s, d, plan.lift_average)?);
+            }
             Ok(())
         })();
         if let Err(e) = res {
@@ -362,21 +400,23 @@ pub fn report(base_path: &Path, out: &Path, average: f64, quiet: bool) -> Result
         dev.state.n(),
         base.time.duration
     );
-    write(out, &rows, average, &about)?;
+    write(out, &rows, plan, &about)?;
     Ok(rows)
 }
 
-fn write(out: &Path, rows: &[Row], average: f64, about: &str) -> Result<(), String> {
+fn write(out: &Path, rows: &[Row], plan: &Plan, about: &str) -> Result<(), String> {
+    let (average, lift_average) = (plan.average, plan.lift_average);
     std::fs::create_dir_all(out).map_err(|e| e.to_string())?;
     let f = &rows[0];
     let rel = |a: f64, b: f64| if b != 0.0 { (a - b) / b } else { f64::NAN };
     let mut md = String::from("# Speed against error\n\n");
     md += &format!(
         "Generated by `granlift report speed-error` (granlift {}) on this machine, 1 thread. Every setting starts from the same developed state of \
-         {about}; profiles are averaged over {average} s, lift forces over {average} s after min(0.2 s, 0.1 × that). \
+         {about}; profiles are averaged over {average} s, lift forces over {lift_average} s after a tenth of that (5 ms to 1 s) \
+         with the standard error of the integrated autocorrelation time (`lift::stats::average`) and T/τ. \
          Errors are relative to the first row (dt = 1e-5 s, velocity Verlet, skin 2 mm). The two skin rows only change the summation order, \
-         so their differences from the first row are the statistical noise of these averages: smaller differences elsewhere are not \
-         resolved. *particle-steps/s* is the median of {TIMING_ROUNDS} timed runs of up to {TIMING_STEPS} steps per setting (no sampling, \
+         so their differences from the first row are the statistical noise of these averages. A lift error is given with the combined SE \
+         of the two runs and z = Δ/SE: |z| < 2 is not resolved. *particle-steps/s* is the median of {TIMING_ROUNDS} timed runs of up to {TIMING_STEPS} steps per setting (no sampling, \
          after up to {TIMING_WARMUP} untimed steps from the same state), the settings interleaved round by round, every other round \
          backwards, so that a slow spell of the machine falls on all of them alike; *wall* is the profile run's, its sampling included. *speed* is particle-steps/s × \
          dt / 1e-5 s (simulated particle-time per wall time in units of the finest step): what a run of given duration costs.\n\n",
@@ -386,19 +426,28 @@ fn write(out: &Path, rows: &[Row], average: f64, about: &str) -> Result<(), Stri
         "Made by: `{}`.\n\n",
         crate::output::provenance::Provenance::with_threads(1).header_line_with_threads()
     );
-    md += "| setting | particle-steps/s | speed | wall (s) | mean \\|Δe\\| | max \\|Δe\\| | φ | Δφ/φ | u_x (m/s) | Δu_x/u_x | P mid (Pa) | ΔP/P | lift d=2 | lift d=8 |\n";
-    md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-    for r in rows {
+    let mut head = String::from(
+        "| setting | particle-steps/s | speed | wall (s) | mean \\|Δe\\| | max \\|Δe\\| | φ | Δφ/φ | u_x (m/s) | Δu_x/u_x | P mid (Pa) | ΔP/P |",
+    );
+    for d in &plan.lift_sizes {
+        head += &format!(" lift d={d} ± SE (T/τ) | Δlift d={d} ± SE (z) |");
+    }
+    md += &head;
+    md += "\n";
+    md += &"|---".repeat(12 + 2 * plan.lift_sizes.len());
+    md += "|\n";
+    for (k, r) in rows.iter().enumerate() {
         if let Some(e) = &r.failed {
             md += &format!(
-                "| {} | — | — | — | — | — | — | — | — | — | — | — | — | {} |\n",
+                "| {} |{} {} |\n",
                 r.label,
+                " — |".repeat(11 + 2 * plan.lift_sizes.len()),
                 e.replace('|', "/")
             );
             continue;
         }
         md += &format!(
-            "| {} | {:.3e} | {:.3e} | {:.1} | {:.1e} | {:.1e} | {:.4} | {:+.2e} | {:.4} | {:+.2e} | {:.1} | {:+.2e} | {:.2} ± {:.2} | {:.3} ± {:.3} |\n",
+            "| {} | {:.3e} | {:.3e} | {:.1} | {:.1e} | {:.1e} | {:.4} | {:+.2e} | {:.4} | {:+.2e} | {:.1} | {:+.2e} |",
             r.label,
             r.psps,
             r.speed,
@@ -411,11 +460,18 @@ fn write(out: &Path, rows: &[Row], average: f64, about: &str) -> Result<(), Stri
             rel(r.ux, f.ux),
             r.p_mid,
             rel(r.p_mid, f.p_mid),
-            r.lift2.0,
-            r.lift2.1,
-            r.lift8.0,
-            r.lift8.1
         );
+        for (j, &(l, se, tt)) in r.lifts.iter().enumerate() {
+            md += &format!(" {l:.3} ± {se:.3} ({tt:.0}) |");
+            match f.lifts.get(j) {
+                Some(&(l0, se0, _)) if k > 0 => {
+                    let (d, c) = (l - l0, se.hypot(se0));
+                    md += &format!(" {d:+.3} ± {c:.3} ({:+.1}) |", d / c);
+                }
+                _ => md += " (reference) |",
+            }
+        }
+        md += "\n";
     }
     md += "\n![speed against error](speed-vs-error.svg)\n";
     crate::output::atomic::write_atomic(&out.join("speed-vs-error.md"), md.as_bytes())
