@@ -82,6 +82,9 @@ fn speed_error_report_has_every_setting_and_restitution_error_grows_with_dt() {
         );
     }
     assert!(md.contains("median of 3 timed runs"), "{md}");
+    // the report runs on one thread and says so (its speed column is per core)
+    assert!(md.contains("on this machine, 1 thread(s)"), "{md}");
+    assert!(md.contains("threads 1"), "{md}");
     // the lift column and its error against the first row, with the combined SE and z
     assert!(
         md.contains("| lift d=8 ± SE (T/τ) | Δlift d=8 ± SE (z) |"),

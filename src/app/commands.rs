@@ -93,7 +93,10 @@ pub fn execute(command: Command) -> Result<(), Failure> {
                 lift_sizes,
             };
             plan.check().map_err(Failure::input)?;
-            speed_error::report(&scene, &out, &plan, quiet).map_err(Failure::error)?;
+            // one thread, as the report says: its speed column is per core
+            thread_pool(1)?
+                .install(|| speed_error::report(&scene, &out, &plan, quiet))
+                .map_err(Failure::error)?;
             println!("{}", out.join("speed-vs-error.md").display());
             Ok(())
         }
