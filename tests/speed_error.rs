@@ -112,6 +112,41 @@ fn speed_error_report_has_every_setting_and_restitution_error_grows_with_dt() {
         coarse > 2.0 * fine,
         "error at 5e-5 s {coarse} vs 1e-5 s {fine}"
     );
+    // a second report of the same scene, plan and binary takes each setting's physics from
+    // the progress file (as an interrupted one resumes) and re-times only: the same figures
+    assert!(dir.join("speed-error-progress.ron").exists());
+    let again = Command::new(env!("CARGO_BIN_EXE_granlift"))
+        .current_dir(root)
+        .args([
+            "report",
+            "speed-error",
+            "--average",
+            "0.01",
+            "--lift-average",
+            "0.02",
+            "--lift-sizes",
+            "8",
+            "--scene",
+        ])
+        .arg(&scene)
+        .arg("--out")
+        .arg(&dir)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&again.stderr);
+    assert!(again.status.success(), "{err}");
+    assert_eq!(err.matches("(measured before").count(), 10, "{err}");
+    let md2 = std::fs::read_to_string(dir.join("speed-vs-error.md")).unwrap();
+    let physics = |md: &str| -> Vec<String> {
+        md.lines()
+            .filter(|l| l.starts_with("| dt "))
+            .map(|l| {
+                let c: Vec<&str> = l.split('|').collect();
+                [&c[1..2], &c[5..]].concat().join("|")
+            })
+            .collect()
+    };
+    assert_eq!(physics(&md), physics(&md2));
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -54,7 +54,7 @@ pub struct Setting {
 }
 
 /// Measured figures of one setting.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, serde::Serialize, serde::Deserialize)]
 pub struct Row {
     pub label: String,
     pub e_mean_err: f64,
@@ -236,6 +236,24 @@ fn lift_run(
     Ok((1.0 - a.mean / weight, a.se / weight, a.t_over_tau))
 }
 
+/// The file in the output folder that keeps the settings measured so far (RON: the figures
+/// may be NaN), written atomically after each setting.
+pub const PROGRESS: &str = "speed-error-progress.ron";
+
+/// What a kept setting was measured with: only the same base scene, plan and binary resume.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+struct ProgressKey {
+    scene_hash: String,
+    plan: String,
+    commit: String,
+}
+
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+struct Progress {
+    key: ProgressKey,
+    rows: Vec<Row>,
+}
+
 /// Untimed and timed steps of a timed run of setting `s` (see [`TIMING_STEPS`]).
 fn timing_steps(s: Setting, average: f64) -> (u64, u64) {
     let checked = ((average / s.dt).round() as u64).max(2);
@@ -330,6 +348,21 @@ pub fn report(base_path: &Path, out: &Path, plan: &Plan, quiet: bool) -> Result<
         sync: false,
         skin: 0.003,
     });
+    // the settings measured so far, if an earlier report of the same scene, plan and binary
+    // was interrupted: it resumes with the next setting
+    let key = ProgressKey {
+        scene_hash: crate::output::checkpoint::scene_hash(&base),
+        plan: format!("{plan:?}"),
+        commit: crate::output::provenance::Provenance::current().git_commit,
+    };
+    let progress_path = out.join(PROGRESS);
+    let mut done: Vec<Row> = std::fs::read_to_string(&progress_path)
+        .ok()
+        .and_then(|t| ron::from_str::<Progress>(&t).ok())
+        .filter(|p| p.key == key)
+        .map(|p| p.rows)
+        .unwrap_or_default();
+    std::fs::create_dir_all(out).map_err(|e| e.to_string())?;
     let mut rows = vec![];
     for &s in &settings {
         let label = format!(
@@ -342,6 +375,13 @@ pub fn report(base_path: &Path, out: &Path, plan: &Plan, quiet: bool) -> Result<
             },
             s.skin * 1e3
         );
+        if let Some(k) = done.iter().position(|r| r.label == label) {
+            if !quiet {
+                eprintln!("speed-error: {label} (measured before, {PROGRESS})");
+            }
+            rows.push(done.remove(k));
+            continue;
+        }
         if !quiet {
             eprintln!("speed-error: {label}");
         }
@@ -364,6 +404,13 @@ pub fn report(base_path: &Path, out: &Path, plan: &Plan, quiet: bool) -> Result<
             r.failed = Some(e);
         }
         rows.push(r);
+        let p = Progress {
+            key: key.clone(),
+            rows: rows.clone(),
+        };
+        let text = ron::ser::to_string(&p).map_err(|e| e.to_string())?;
+        crate::output::atomic::write_atomic(&progress_path, text.as_bytes())
+            .map_err(|e| format!("writing {}: {e}", progress_path.display()))?;
     }
     if !quiet {
         eprintln!(
