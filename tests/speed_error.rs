@@ -9,6 +9,28 @@
 use std::path::Path;
 use std::process::Command;
 
+/// The report on `scene` with very short averages and one lift size, into `dir`.
+fn report(root: &Path, scene: &Path, dir: &Path, quiet: bool) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_granlift"))
+        .current_dir(root)
+        .args(["report", "speed-error"])
+        .args(quiet.then_some("--quiet"))
+        .args([
+            "--average",
+            "0.01",
+            "--lift-average",
+            "0.02",
+            "--lift-sizes",
+            "8",
+            "--scene",
+        ])
+        .arg(scene)
+        .arg("--out")
+        .arg(dir)
+        .output()
+        .unwrap()
+}
+
 #[test]
 fn speed_error_report_has_every_setting_and_restitution_error_grows_with_dt() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
@@ -24,25 +46,7 @@ fn speed_error_report_has_every_setting_and_restitution_error_grows_with_dt() {
     assert!(base.contains("duration: 0.06"));
     let scene = dir.join("base.ron");
     std::fs::write(&scene, base).unwrap();
-    let o = Command::new(env!("CARGO_BIN_EXE_granlift"))
-        .current_dir(root)
-        .args([
-            "report",
-            "speed-error",
-            "--quiet",
-            "--average",
-            "0.01",
-            "--lift-average",
-            "0.02",
-            "--lift-sizes",
-            "8",
-            "--scene",
-        ])
-        .arg(&scene)
-        .arg("--out")
-        .arg(&dir)
-        .output()
-        .unwrap();
+    let o = report(root, &scene, &dir, true);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(dir.join("speed-vs-error.svg").exists());
     let md = std::fs::read_to_string(dir.join("speed-vs-error.md")).unwrap();
@@ -115,24 +119,7 @@ fn speed_error_report_has_every_setting_and_restitution_error_grows_with_dt() {
     // a second report of the same scene, plan and binary takes each setting's physics from
     // the progress file (as an interrupted one resumes) and re-times only: the same figures
     assert!(dir.join("speed-error-progress.ron").exists());
-    let again = Command::new(env!("CARGO_BIN_EXE_granlift"))
-        .current_dir(root)
-        .args([
-            "report",
-            "speed-error",
-            "--average",
-            "0.01",
-            "--lift-average",
-            "0.02",
-            "--lift-sizes",
-            "8",
-            "--scene",
-        ])
-        .arg(&scene)
-        .arg("--out")
-        .arg(&dir)
-        .output()
-        .unwrap();
+    let again = report(root, &scene, &dir, false);
     let err = String::from_utf8_lossy(&again.stderr);
     assert!(again.status.success(), "{err}");
     assert_eq!(err.matches("(measured before").count(), 10, "{err}");

@@ -9,11 +9,8 @@ use common::*;
 use std::path::Path;
 use std::process::Command;
 
-#[test]
-fn a_tiled_flow_moves_like_its_source_tile() {
-    let dir = std::env::temp_dir().join(format!("granlift-test-{}-tile", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+/// The source of the tiling: the quick scene run for 0.32 s into `out`.
+fn develop_source(root: &Path, out: &Path) {
     let o = Command::new(env!("CARGO_BIN_EXE_granlift"))
         .current_dir(root)
         .args([
@@ -24,10 +21,18 @@ fn a_tiled_flow_moves_like_its_source_tile() {
             "0.32",
             "--out",
         ])
-        .arg(&dir)
+        .arg(out)
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+#[test]
+fn a_tiled_flow_moves_like_its_source_tile() {
+    let dir = std::env::temp_dir().join(format!("granlift-test-{}-tile", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    develop_source(root, &dir);
     let text = std::fs::read_to_string(root.join("scenes/quick.ron"))
         .unwrap()
         .replace("Domain(lx: 0.05, lz: 0.05)", "Domain(lx: 0.1, lz: 0.15)");
@@ -77,20 +82,7 @@ fn run_tile_from_runs_and_resumes_the_tiled_state() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let bin = env!("CARGO_BIN_EXE_granlift");
     let src = dir.join("src");
-    let o = Command::new(bin)
-        .current_dir(root)
-        .args([
-            "run",
-            "scenes/quick.ron",
-            "--quiet",
-            "--duration",
-            "0.32",
-            "--out",
-        ])
-        .arg(&src)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    develop_source(root, &src);
     let text = std::fs::read_to_string(root.join("scenes/quick.ron"))
         .unwrap()
         .replace("Domain(lx: 0.05, lz: 0.05)", "Domain(lx: 0.1, lz: 0.05)");
