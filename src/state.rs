@@ -4,13 +4,11 @@
 //! with the neighbour lists for speed and are exported by id (see
 //! [`crate::systems::broadphase::Lists::export_history`]).
 //!
-//! Built from the World ([`State::from_world`]) and written back to it
-//! ([`State::write_back`]) whenever an output reads the World.
+//! Built from the World and written back to it whenever an output reads the World
+//! ([`crate::world::sync`]).
 
 use crate::scene::resolve::Model;
-use crate::world::components::*;
 use glam::DVec3;
-use hecs::World;
 
 /// Glued spheres: static, never integrated.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -162,68 +160,6 @@ impl State {
         model.species[species].diameter > model.d_ref * (1.0 + 1e-9)
     }
 
-    /// Dense arrays from the World's entities: mobile particles by id, small first.
-    pub fn from_world(world: &World, model: &Model) -> State {
-        let mut mobile: Vec<(u32, u8, DVec3, DVec3, DVec3)> = world
-            .query::<(
-                &ParticleId,
-                &SpeciesId,
-                &Position,
-                &Velocity,
-                &AngularVelocity,
-            )>()
-            .without::<&Glued>()
-            .iter()
-            .map(|(id, s, x, v, w)| (id.0, s.0, x.0, v.0, w.0))
-            .collect();
-        mobile.sort_by_key(|m| (State::is_large(model, m.1 as usize), m.0));
-        let mut glued: Vec<(u32, u8, DVec3)> = world
-            .query::<(&ParticleId, &SpeciesId, &Position, &Glued)>()
-            .iter()
-            .map(|(id, s, x, _)| (id.0, s.0, x.0))
-            .collect();
-        glued.sort_by_key(|g| g.0);
-        let n_small = mobile
-            .iter()
-            .filter(|m| !State::is_large(model, m.1 as usize))
-            .count();
-        let n = mobile.len();
-        let mut st = State {
-            step: 0,
-            id: mobile.iter().map(|m| m.0).collect(),
-            species: mobile.iter().map(|m| m.1).collect(),
-            radius: mobile
-                .iter()
-                .map(|m| model.species[m.1 as usize].radius)
-                .collect(),
-            kin: mobile
-                .iter()
-                .map(|m| Kin {
-                    x: m.2,
-                    v: m.3,
-                    w: m.4,
-                })
-                .collect(),
-            f: vec![DVec3::ZERO; n],
-            t: vec![DVec3::ZERO; n],
-            x_ref: mobile.iter().map(|m| m.2).collect(),
-            n_small,
-            glued: GluedSet {
-                id: glued.iter().map(|g| g.0).collect(),
-                species: glued.iter().map(|g| g.1).collect(),
-                radius: glued
-                    .iter()
-                    .map(|g| model.species[g.1 as usize].radius)
-                    .collect(),
-                x: glued.iter().map(|g| g.2).collect(),
-            },
-            slot_of_id: vec![],
-            image: vec![[0; 3]; n],
-        };
-        st.update_slots();
-        st
-    }
-
     /// Make `image` one entry per particle (new particles, e.g. an inserted intruder, and a
     /// state without image counts start at zero).
     pub fn ensure_image(&mut self) {
@@ -233,7 +169,7 @@ impl State {
     /// Wrap every centre into the box (x and z into [0, l)), adding the box lengths taken
     /// off to the image counts.
     pub fn wrap_centres(&mut self, lx: f64, lz: f64) {
-        use crate::systems::team;
+        use crate::team;
         self.ensure_image();
         for (k, im) in self.kin.iter().zip(self.image.iter_mut()) {
             let d = shift_of(k.x, lx, lz);
@@ -278,7 +214,7 @@ impl State {
     pub fn permute_small(&mut self, perm: &[u32], scratch: &mut PermuteScratch) {
         debug_assert_eq!(perm.len(), self.n_small);
         fn apply<T: Copy + Send + Sync>(v: &mut Vec<T>, perm: &[u32], tmp: &mut Vec<T>) {
-            use crate::systems::team;
+            use crate::team;
             let (ns, n) = (perm.len(), v.len());
             assert!(ns <= n);
             tmp.clear();
@@ -304,27 +240,6 @@ impl State {
         self.ensure_image();
         apply(&mut self.image, perm, &mut scratch.images);
         self.update_slots();
-    }
-
-    /// Write positions (wrapped into the box), velocities, spins and forces back to the
-    /// World's components.
-    pub fn write_back(&self, world: &mut World, lx: f64, lz: f64) {
-        for (id, x, v, w, f) in world
-            .query_mut::<(
-                &ParticleId,
-                &mut Position,
-                &mut Velocity,
-                &mut AngularVelocity,
-                &mut Force,
-            )>()
-            .without::<&Glued>()
-        {
-            let s = self.slot_of_id[id.0 as usize] as usize;
-            x.0 = wrap_point(self.kin[s].x, lx, lz);
-            v.0 = self.kin[s].v;
-            w.0 = self.kin[s].w;
-            f.0 = self.f[s];
-        }
     }
 
     /// Total kinetic energy (translation and rotation) [J], summed in id order so that it
@@ -428,7 +343,7 @@ mod tests {
     /// row (the second reuses the swapped-in scratch buffers).
     #[test]
     fn permute_small_moves_every_array_alike_on_any_thread_count() {
-        let (ns, nl) = (crate::systems::team::PARALLEL_MIN + 1000, 2);
+        let (ns, nl) = (crate::team::PARALLEL_MIN + 1000, 2);
         let n = ns + nl;
         let vec3 = |k: usize, s: f64| DVec3::new(k as f64 * s, 1.0 + k as f64, -(k as f64));
         let mut st = State {
@@ -468,7 +383,7 @@ mod tests {
         }
         want.update_slots();
         for threads in 1..=2 {
-            let pool = crate::systems::team::pool(threads);
+            let pool = crate::team::pool(threads);
             let got = pool.install(|| {
                 let mut s = st.clone();
                 let mut scratch = PermuteScratch::default();

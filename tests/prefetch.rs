@@ -1,4 +1,4 @@
-//! The partner prefetch of the contact scan (`src/systems/contact/prefetch.rs`) is a hint:
+//! The partner prefetch of the contact scan (`src/systems/prefetch.rs`) is a hint:
 //! a run with it forced on must agree to the bit with a run with it forced off. Checked on
 //! the quick chute, whose small force blocks (512 particles) give many cross-block partners,
 //! whose prefetch offsets fall outside the block's force slices.

@@ -1,6 +1,6 @@
 //! docs/scenes.md cannot drift from the schema: every field of every struct and enum
 //! variant of the schema (`src/scene/schema/`, and the contact models' registration lines
-//! in `src/systems/contact/registry.rs`), and every field of the sweep file
+//! in `src/contact/registry.rs`), and every field of the sweep file
 //! (`src/app/sweep/file.rs`), is named in it as `` `field` `` or inside a `Type(field, ...)`
 //! signature.
 
@@ -64,7 +64,7 @@ fn every_schema_field_is_in_docs_scenes_md() {
         .collect();
     let mut schema = fields(&all);
     // the contact models' fields, one registration line each: `Hertz { k_n } => file::Model,`
-    for line in read("src/systems/contact/registry.rs").lines() {
+    for line in read("src/contact/registry.rs").lines() {
         let t = line.trim();
         if let (Some(a), Some(b)) = (t.find('{'), t.find("} =>"))
             && a < b

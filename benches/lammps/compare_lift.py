@@ -8,7 +8,7 @@ lammps_tether.txt (fix ave/time: step, intruder height, spring force; steps from
 state). Both series are taken over the same flow time [T_SKIP, T_END] (seconds after the
 insertion) and every 100 steps. The lift L = 1 - <F_s,y>/(m_I g_y), m_I = rho_I pi d_I^3/6,
 g_y = 9.81 cos 25 deg, with SE(L) = SE(F_s,y)/(m_I g_y) by compare_profiles.mean_se (Geyer's
-initial positive sequence, independent of granlift's lift/stats.rs). Writes OUT/lift_d8.json
+initial positive sequence, independent of granlift's stats.rs). Writes OUT/lift_d8.json
 and prints the table of docs/validation.md.
 """
 import json

@@ -60,7 +60,7 @@ def mean_se(xs):
     """Mean, SE and T/tau of a series of equally spaced samples: the integrated autocorrelation
     time tau (in samples) by Geyer's initial positive sequence (pairs of autocorrelations summed
     while positive and decreasing), SE = sqrt(var 2 tau / N), tau >= 1/2. An independent
-    implementation of the estimator granlift uses (lift/stats.rs)."""
+    implementation of the estimator granlift uses (stats.rs)."""
     n = len(xs)
     m = sum(xs) / n
     d = [x - m for x in xs]

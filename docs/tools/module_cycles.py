@@ -1,21 +1,25 @@
 #!/usr/bin/env python3
 """The import cycles between granlift's modules (issue 26, milestone 5), from `crate::` paths.
 
-    python3 docs/tools/module_cycles.py [DEPTH]
+    python3 docs/tools/module_cycles.py [DEPTH] [--layers]
 
 Every non-test `crate::a::b::...` reference in the code of a file in src/ (`use` trees expanded) (comments and doc
 links are not dependencies and are skipped) is an edge from the file's module
 to the referenced module, both cut to DEPTH path components (default 2: `systems::contact`,
 `app::sweep`); edges within one module or to a parent or child are ignored. Prints each
 strongly connected component of more than one module: an import cycle to break. No output:
-no cycles at that depth.
+no cycles at that depth. With `--layers` and no cycle, it also prints the modules in layers:
+layer 0 imports no other module, and a module's layer is one more than the highest layer it
+imports (docs/architecture.md, "What may depend on what").
 """
 import collections
 import os
 import re
 import sys
 
-DEPTH = int(sys.argv[1]) if len(sys.argv) > 1 else 2
+ARGS = [a for a in sys.argv[1:] if not a.startswith("--")]
+DEPTH = int(ARGS[0]) if ARGS else 2
+LAYERS = "--layers" in sys.argv[1:]
 
 
 def module_of(path):
@@ -132,3 +136,17 @@ for v in list(graph):
         strong(v)
 for c in out:
     print(f"cycle of {len(c)} modules: " + ", ".join(c))
+
+if LAYERS and not out:
+    nodes = set(graph) | {b for bs in graph.values() for b in bs}
+    layer = {}
+
+    def level(v):
+        if v not in layer:
+            layer[v] = 1 + max((level(w) for w in graph.get(v, ())), default=-1)
+        return layer[v]
+
+    for v in nodes:
+        level(v)
+    for k in range(max(layer.values(), default=-1) + 1):
+        print(f"layer {k}: " + ", ".join(sorted(v or "(crate root)" for v in nodes if layer[v] == k)))

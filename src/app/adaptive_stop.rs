@@ -2,7 +2,7 @@
 //! that is a multiple of `check_every` where the lift's standard error has reached the
 //! target; `time.duration` is the cap.
 //!
-//! The SE is that of [`crate::lift::stats::average`] over the spring forces F_s,y in
+//! The SE is that of [`crate::stats::average`] over the spring forces F_s,y in
 //! `tether.csv` over the window `granlift lift` would average over
 //! ([`crate::lift::experiment::averaging_window`]: from the averaging start, or later where
 //! MSER finds the flow or the spring not yet steady), over m_I g_y; T/τ and T are that
@@ -57,8 +57,8 @@ impl StopRule {
 
     /// The check steps: every `check_every` steps from t = 0, never step 0 (what the
     /// runner declares for its adaptive-stop observer).
-    pub fn cadence(&self) -> crate::schedule::Cadence {
-        crate::schedule::Cadence::Every {
+    pub fn cadence(&self) -> crate::sim::schedule::Cadence {
+        crate::sim::schedule::Cadence::Every {
             every: self.check_every,
             from: 1,
         }
@@ -81,7 +81,7 @@ impl StopRule {
             .filter(|r| r.get(kt).is_some_and(|t| *t >= self.start_s))
             .filter_map(|r| r.get(kf).copied())
             .collect();
-        Ok(crate::lift::stats::average(&f, self.dt_sample)
+        Ok(crate::stats::average(&f, self.dt_sample)
             .map(|a| (a.se / self.weight, a.t_over_tau, a.avg_s)))
     }
 
@@ -109,7 +109,7 @@ impl StopRule {
                 .filter(|(t, _)| **t >= w.t0)
                 .map(|(_, f)| *f)
                 .collect();
-        Ok(crate::lift::stats::average(&f, self.dt_sample)
+        Ok(crate::stats::average(&f, self.dt_sample)
             .map(|a| (a.se / self.weight, a.t_over_tau, a.avg_s)))
     }
 }

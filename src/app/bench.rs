@@ -16,9 +16,9 @@
 //! changes no bit, so both settings follow the same trajectory. On this project's noisy VM
 //! an A/A run (the same code in both settings) reads 0.985–1.006.
 
-use crate::output::checkpoint;
 use crate::scene::Scene;
 use crate::sim::Sim;
+use crate::sim::checkpoint;
 use serde::Serialize;
 use std::path::Path;
 use std::time::Instant;
@@ -56,7 +56,7 @@ pub struct BenchResult {
     pub thread_times: std::collections::BTreeMap<String, ThreadTimes>,
     /// Serial share, load imbalance, pass overhead and parallel efficiency of the timed
     /// steps (fractions of the wall time), when two or more threads ran (absent otherwise).
-    pub thread_summary: Option<crate::output::timing::ThreadSummary>,
+    pub thread_summary: Option<crate::sim::timing::ThreadSummary>,
     /// Round trip of a cache line between two threads [ns], before and after the timed
     /// steps, on two or more threads (`app::core_round_trip`; absent on one thread or where
     /// it could not be measured). On a VM it tells near vCPUs from far ones.
@@ -198,7 +198,7 @@ pub fn bench(sim: &mut Sim, steps: u64, ab_prefetch: bool) -> BenchResult {
         start_time_s: t_start,
         mean_ux_m_s: sim.state.kin.iter().map(|k| k.v.x).sum::<f64>() / n.max(1) as f64,
         breakdown_s: sim.timers.pairs(wall).into_iter().collect(),
-        thread_times: crate::output::timing::SECTIONS
+        thread_times: crate::sim::timing::SECTIONS
             .iter()
             .zip(&sim.timers.passes)
             .filter(|(_, p)| p.passes > 0)

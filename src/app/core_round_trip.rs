@@ -28,7 +28,7 @@ const BATCHES: usize = 5;
 /// partner thread then stops at once).
 pub fn round_trip_ns() -> Option<f64> {
     // let the team's workers, which spin for `team::SPIN` after a pass, go to sleep first
-    std::thread::sleep(3 * crate::systems::team::SPIN);
+    std::thread::sleep(3 * crate::team::SPIN);
     measure(ROUNDS, BATCHES, Duration::from_secs(1))
 }
 

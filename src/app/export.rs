@@ -5,9 +5,9 @@
 //! Positions are wrapped into the box, without image flags. Contact histories are not
 //! exported. `import-lammps` reads the file back (`--type 1=SPECIES --type 2=SPECIES:glued`).
 
-use crate::output::checkpoint;
 use crate::output::tags::Tags;
 use crate::scene::Scene;
+use crate::sim::checkpoint;
 use crate::state::{State, wrap_point};
 use std::fmt::Write;
 

@@ -49,14 +49,14 @@ impl ProbeConfig {
     /// The steps at which some probe samples (each probe every `every` steps from its start;
     /// the force evaluation of those steps must record the contacts): `None` without probes.
     /// What the runner declares for its probe observer.
-    pub fn cadence(&self) -> Option<crate::schedule::Cadence> {
-        let v: Vec<crate::schedule::Cadence> =
+    pub fn cadence(&self) -> Option<crate::sim::schedule::Cadence> {
+        let v: Vec<crate::sim::schedule::Cadence> =
             [self.cg.map(|c| (c.0, c.1)), self.point, self.wstudy]
                 .into_iter()
                 .flatten()
-                .map(|(every, from)| crate::schedule::Cadence::Every { every, from })
+                .map(|(every, from)| crate::sim::schedule::Cadence::Every { every, from })
                 .collect();
-        (!v.is_empty()).then_some(crate::schedule::Cadence::Any(v))
+        (!v.is_empty()).then_some(crate::sim::schedule::Cadence::Any(v))
     }
 }
 

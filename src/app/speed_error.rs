@@ -10,7 +10,7 @@
 //! - lift: F_lift/(m_I g_y) of intruders of the given sizes (default d_I = 2 d_p and 8 d_p)
 //!   inserted into the same state, averaged over `lift_average` seconds after
 //!   0.1 × `lift_average` (at least 5 ms, at most 1 s), with the standard error of
-//!   [`crate::lift::stats::average`] (integrated autocorrelation time, block cross-check) and
+//!   [`crate::stats::average`] (integrated autocorrelation time, block cross-check) and
 //!   T/τ; the error of a setting is its lift minus the first row's, with the combined SE of
 //!   the two independent runs (the error bar on the error) and z = Δ/SE;
 //! - wall time of the profile run (its sampling included);
@@ -26,12 +26,12 @@
 //! (summation order) and show the statistical noise floor of these short averages.
 
 use crate::app::median::median;
-use crate::output::checkpoint::{Checkpoint, CheckpointMeta};
 use crate::probe::cg_profiles::plane_grid;
 use crate::probe::frame::frame_of;
 use crate::probe::slab::{SlabAccumulator, surface_and_bulk};
 use crate::scene::schema::*;
 use crate::sim::Sim;
+use crate::sim::checkpoint::{Checkpoint, CheckpointMeta};
 use std::path::Path;
 use std::time::Instant;
 
@@ -90,7 +90,7 @@ fn checkpoint_of(sim: &mut Sim) -> Checkpoint {
     let roll_history = sim.lists.export_roll_history(&sim.state);
     Checkpoint {
         meta: CheckpointMeta {
-            version: crate::output::checkpoint::VERSION,
+            version: crate::sim::checkpoint::VERSION,
             scene_hash: String::new(),
             step: sim.state.step,
             n: sim.state.n(),
@@ -111,7 +111,7 @@ fn checkpoint_of(sim: &mut Sim) -> Checkpoint {
         state: sim.state.clone(),
         history,
         roll_history,
-        format: crate::output::checkpoint::VERSION,
+        format: crate::sim::checkpoint::VERSION,
     }
 }
 
@@ -232,7 +232,7 @@ fn lift_run(
     }
     let d = 0.005 * d_over_dp;
     let weight = 2500.0 * std::f64::consts::PI * d * d * d / 6.0 * sim.model.gravity.y.abs();
-    let a = crate::lift::stats::average(&fs, every as f64 * s.dt).ok_or("too few samples")?;
+    let a = crate::stats::average(&fs, every as f64 * s.dt).ok_or("too few samples")?;
     Ok((1.0 - a.mean / weight, a.se / weight, a.t_over_tau))
 }
 
@@ -351,7 +351,7 @@ pub fn report(base_path: &Path, out: &Path, plan: &Plan, quiet: bool) -> Result<
     // the settings measured so far, if an earlier report of the same scene, plan and binary
     // was interrupted: it resumes with the next setting
     let key = ProgressKey {
-        scene_hash: crate::output::checkpoint::scene_hash(&base),
+        scene_hash: crate::sim::checkpoint::scene_hash(&base),
         plan: format!("{plan:?}"),
         commit: crate::output::provenance::Provenance::current().git_commit,
     };

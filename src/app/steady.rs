@@ -22,10 +22,10 @@
 //!
 //! Writes `RUN/steady.csv` atomically (its header names the columns) and prints a table.
 
-use crate::lift::stats::{autocorrelation, geyer_tau};
 use crate::output::atomic::write_atomic;
 use crate::output::provenance::Provenance;
 use crate::output::reader::Table;
+use crate::stats::{autocorrelation, geyer_tau};
 use std::path::Path;
 
 /// The fewest windows a trend is fitted to (ν = 3 degrees of freedom: fewer make b/SE so
@@ -114,7 +114,7 @@ pub fn trend(t: &[f64], m: &[f64], se: &[f64]) -> Option<Trend> {
 /// partial window is dropped. Errors when a window holds under 32 samples.
 ///
 /// The correlation time τ is estimated once, from the whole series less a least-squares
-/// quadratic in time (Geyer's initial monotone sequence, [`crate::lift::stats::geyer_tau`]).
+/// quadratic in time (Geyer's initial monotone sequence, [`crate::stats::geyer_tau`]).
 /// A window of ten τ gives a τ biased low, and so do residuals about each window's own mean
 /// (they integrate to zero over a window); a smooth trend over the whole span removes the
 /// approach to steady state without that bias. Each window's SE is s_k sqrt(2 τ / N_k).

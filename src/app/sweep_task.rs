@@ -20,8 +20,8 @@
 use crate::app::run::{self, RunError, RunOptions};
 use crate::app::sweep::{Kind, Plan, Task, finished};
 use crate::output::atomic::write_atomic;
-use crate::output::checkpoint::scene_hash;
 use crate::scene::to_ron;
+use crate::sim::checkpoint::scene_hash;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -111,7 +111,7 @@ pub enum Outcome {
 
 /// The step of the checkpoint in a run folder, if it has one of this scene.
 fn checkpoint_step(dir: &Path, t: &Task) -> Option<u64> {
-    crate::output::checkpoint::read_for(&dir.join("checkpoint.bin"), &t.scene)
+    crate::sim::checkpoint::read_for(&dir.join("checkpoint.bin"), &t.scene)
         .ok()
         .map(|c| c.meta.step)
 }

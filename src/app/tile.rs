@@ -11,8 +11,8 @@
 //! `scene.ron` gives the source scene; the big box must be an integer multiple of its box and
 //! the same species must exist in both.
 
-use crate::output::checkpoint;
 use crate::scene::schema::{Facing, Glued, Particle, Scene, Wall};
+use crate::sim::checkpoint;
 use crate::state::wrap_point;
 use std::path::Path;
 

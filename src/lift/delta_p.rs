@@ -15,8 +15,8 @@
 //! SE² = (SE1/P0)² + (P1 SE0/P0²)².
 
 use super::experiment::read_csv;
-use super::stats::average;
 use crate::probe::readings::{Kinetic, Reading, Split};
+use crate::stats::average;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 

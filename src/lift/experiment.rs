@@ -8,7 +8,7 @@
 //!    force (tether.csv). It ends with the run.
 //! 2. F_lift = −(F_s + F_g): L = F_lift/(ρ_I V_I g_y) = 1 − ⟨F_s,y⟩/(m_I g_y), with the
 //!    standard error of ⟨F_s,y⟩ from its integrated autocorrelation time
-//!    ([`super::stats::average`]), which is reported with T/τ and `lift_resolved`.
+//!    ([`crate::stats::average`]), which is reported with T/τ and `lift_resolved`.
 //! 3. P1, T1: the intruder run's point probe over the window; P0, T0: the reference run's
 //!    probe channel of the same d_I (same CG radii, same height); P0 also hydrostatic,
 //!    ρ_p φ |g_y| (h_c − y0).
@@ -17,9 +17,9 @@
 
 use super::models::*;
 use super::propagate::{same_run_bound, through_series};
-use super::stats::{Average, average};
 pub use super::window::{AveragingWindow, averaging_window};
 use crate::output::reader::{Table, f64_field, read_json};
+use crate::stats::{Average, average};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -173,7 +173,7 @@ fn probe_series(
 /// The intruder's radical Voronoi solid fraction φ_I = V_I/Ṽ_I in a run's final state.
 pub fn intruder_phi_i(dir: &Path, scene: &crate::scene::Scene) -> Option<f64> {
     let model = crate::scene::resolve(scene);
-    let ck = crate::output::checkpoint::read_for(&dir.join("checkpoint.bin"), scene).ok()?;
+    let ck = crate::sim::checkpoint::read_for(&dir.join("checkpoint.bin"), scene).ok()?;
     let st = &ck.state;
     let isp = model.intruder_species? as u8;
     let slot = st.species.iter().position(|&s| s == isp)?;
@@ -238,7 +238,7 @@ pub fn evaluate(dir: &Path, reference: Option<&Path>, sigma: f64) -> Result<Lift
         ..Default::default()
     };
     if let Some(l) = intr.lattice {
-        use crate::world::intruder_lattice::MIN_GAP_DP;
+        use crate::scene::intruder_lattice::MIN_GAP_DP;
         r.lattice = Some([l.nx, l.nz]);
         // the smallest gap over the whole run, not only the window
         let tether = Table::read(&dir.join("tether.csv"))?;
@@ -265,7 +265,7 @@ pub fn evaluate(dir: &Path, reference: Option<&Path>, sigma: f64) -> Result<Lift
         .transpose()
         .map_err(|e| format!("{}/summary.json: provenance: {e}", dir.display()))?;
     // a damaged checkpoint is an error here, not a silently missing φ_I
-    crate::output::checkpoint::read_for(&dir.join("checkpoint.bin"), &scene)
+    crate::sim::checkpoint::read_for(&dir.join("checkpoint.bin"), &scene)
         .map_err(|e| e.to_string())?;
     r.phi_i = intruder_phi_i(dir, &scene);
     // φ_I over the window from the run's series (phi_i.csv), which replaces the final

@@ -9,7 +9,6 @@ pub mod intruder_cell;
 pub mod models;
 pub mod propagate;
 pub mod seeds;
-pub mod stats;
 pub mod voronoi;
 pub mod window;
 pub mod york;

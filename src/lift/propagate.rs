@@ -6,7 +6,7 @@
 //! - Independent arguments (measured in different runs): SE(f)² = Σ (g_i SE_i)².
 //! - Arguments averaged from the same samples (P1 and T1 of one probe, seen at the same
 //!   times): their errors are correlated. Then f's fluctuation is the linear series
-//!   z_k = Σ g_i x_{i,k}, whose mean has the SE of [`crate::lift::stats::average`] with its
+//!   z_k = Σ g_i x_{i,k}, whose mean has the SE of [`crate::stats::average`] with its
 //!   own correlation time: this carries the cross-correlation exactly to first order.
 //!   [`through_series`] does that and adds the independent arguments in quadrature.
 //! - Arguments from the same run whose joint series is not kept (φ, h_c, I_θ and μ of the
@@ -15,7 +15,7 @@
 //!   |Σ g_i δ_i| ≤ Σ |g_i| SE_i (Cauchy–Schwarz: the largest SE any correlation allows), and
 //!   independent arguments (another run's) in quadrature with that sum.
 
-use super::stats::{Average, average};
+use crate::stats::{Average, average};
 
 /// ∂f/∂x_i at x by central differences.
 pub fn gradient(f: &dyn Fn(&[f64]) -> f64, x: &[f64]) -> Vec<f64> {

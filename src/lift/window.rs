@@ -2,8 +2,8 @@
 //! from the averaging start (`output.profiles.start`), or later where MSER finds the flow's
 //! kinetic energy, its mean u_x or the spring force not yet steady.
 
-use super::stats::mser;
 use crate::output::reader::Table;
+use crate::stats::mser;
 use std::path::Path;
 
 /// The time from which a thermo quantity is steady (MSER), and whether it is.

@@ -1,8 +1,9 @@
-//! Outputs: atomic files, CSV streams, the summary, timing, progress, checkpoints,
-//! particle frames (VTK, LAMMPS dump), the contact network and the id convention (tags).
+//! Outputs: atomic files, CSV streams, the summary, progress, particle frames (VTK, LAMMPS
+//! dump), the contact network and the id convention (tags). The checkpoint is the
+//! simulation's own (`sim::checkpoint`, re-exported here under its public name).
 
 pub mod atomic;
-pub mod checkpoint;
+pub use crate::sim::checkpoint;
 pub mod contacts;
 pub mod csv;
 pub mod frames;
@@ -12,4 +13,3 @@ pub mod reader;
 pub mod run_folder;
 pub mod summary;
 pub mod tags;
-pub mod timing;

@@ -4,7 +4,7 @@
 //! The profile accumulators hold sums over samples, so the average over a block of B
 //! consecutive samples is the difference of two cumulative copies, A(k+1) − A(k)
 //! ([`Accumulated::since`]). Each complete block gives one value of every derived figure f;
-//! the figure's SE is [`crate::lift::stats::average`] of the block values (Δt = the block's
+//! the figure's SE is [`crate::stats::average`] of the block values (Δt = the block's
 //! duration), which carries their correlation (Geyer's initial sequence). The quoted value
 //! stays f of the whole average: to first order in the fluctuations the mean over blocks of
 //! f(A_k) equals f(mean A), so the block SE is the SE of f(mean A) (the second-order bias is
@@ -77,7 +77,7 @@ impl<A: Accumulated> BlockSeries<A> {
 
     /// The average of column `j` over blocks ending in `[t0, t1]`, with its SE (`None` under
     /// 32 blocks or where a block value is not finite). Δt is the mean block duration.
-    pub fn average(&self, j: usize, t0: f64, t1: f64) -> Option<crate::lift::stats::Average> {
+    pub fn average(&self, j: usize, t0: f64, t1: f64) -> Option<crate::stats::Average> {
         let col = self.columns.get(j)?;
         let (k0, k1) = (
             self.t.partition_point(|&t| t < t0),
@@ -88,7 +88,7 @@ impl<A: Accumulated> BlockSeries<A> {
             return None;
         }
         let dt = (self.t[k1 - 1] - self.t[k0]) / (x.len() - 1) as f64;
-        crate::lift::stats::average(x, dt)
+        crate::stats::average(x, dt)
     }
 }
 
@@ -154,14 +154,14 @@ impl<A: Accumulated> MergingBlocks<A> {
 
     /// The average of column `j` over every block (`None` under 32 blocks or where a block
     /// value is not finite); Δt is the block duration.
-    pub fn average(&self, j: usize) -> Option<crate::lift::stats::Average> {
+    pub fn average(&self, j: usize) -> Option<crate::stats::Average> {
         let x = self.columns.get(j)?;
         let n = x.len();
         if n < 2 || x.iter().any(|v| !v.is_finite()) {
             return None;
         }
         let dt = (self.t[n - 1] - self.t[0]) / (n - 1) as f64;
-        crate::lift::stats::average(x, dt)
+        crate::stats::average(x, dt)
     }
 }
 

@@ -4,10 +4,10 @@
 
 use super::resolve::{LawSpec, Model, SpeciesProps, resolve};
 use super::schema::Scene;
-use crate::systems::contact::kernel::pair_force;
-use crate::systems::contact::params::PairParams;
-use crate::systems::contact::traits::{Law, Normal};
-use crate::systems::contact::with_law;
+use crate::contact::kernel::pair_force;
+use crate::contact::params::PairParams;
+use crate::contact::traits::{Law, Normal};
+use crate::contact::with_law;
 use glam::DVec3;
 
 /// Reference impact speed for contact durations reported by `check` and used by the dt

@@ -3,8 +3,7 @@
 
 pub mod derived;
 pub mod finite;
-pub mod issue;
-pub mod limits;
+pub mod intruder_lattice;
 pub mod load;
 pub mod locate;
 pub mod memory;

@@ -2,13 +2,13 @@
 //! per pair-type contact parameters (mixing), gravity, time stepping.
 //!
 //! This is the one place where scene options become kernel parameters; the kernel itself
-//! ([`crate::systems::contact::kernel`]) only sees [`PairParams`].
+//! ([`crate::contact::kernel`]) only sees [`PairParams`].
 
 use super::schema::*;
-pub use crate::systems::contact::damping_restitution::beta_of_restitution;
-pub use crate::systems::contact::law_spec::LawSpec;
-use crate::systems::contact::params::PairParams;
-pub use crate::systems::contact::registry::{DampingKind, NormalKind, RollingKind, TangentialKind};
+pub use crate::contact::damping_restitution::beta_of_restitution;
+pub use crate::contact::law_spec::LawSpec;
+use crate::contact::params::PairParams;
+pub use crate::contact::registry::{DampingKind, NormalKind, RollingKind, TangentialKind};
 use glam::DVec3;
 use std::f64::consts::PI;
 

@@ -4,7 +4,7 @@
 
 use crate::scene::resolve::Model;
 use crate::state::State;
-use crate::systems::team::{self, SharedMut};
+use crate::team::{self, SharedMut};
 use glam::DVec3;
 
 /// Set f = m g, τ = 0 (on the thread team for large beds; per particle, so the bits do not

@@ -7,7 +7,7 @@
 //!    force shares; fused with step 1 of the next step when nothing observes in between)
 //!
 //! I = 2/5 m r². The synchronized variant differs only in the contact kinematics (see
-//! [`crate::systems::contact::kernel`]); the update order here is the same for both.
+//! [`crate::contact::kernel`]); the update order here is the same for both.
 //! Glued spheres are not in these arrays and are never integrated.
 
 use crate::scene::resolve::Model;
@@ -15,7 +15,7 @@ use crate::state::{Kin, State};
 use crate::systems::broadphase::pair_list::{CrossShare, SsList};
 use crate::systems::broadphase::{Accum, RebuildView};
 use crate::systems::prefetch;
-use crate::systems::team::{self, SharedMut};
+use crate::team::{self, SharedMut};
 use glam::DVec3;
 
 fn per_species(model: &Model) -> (&[f64], &[f64]) {

@@ -1,12 +1,10 @@
-//! The systems of the step (their order: the schedule, `src/schedule/mod.rs`).
+//! The systems of the step (their order: the schedule, `src/sim/schedule/mod.rs`).
 
 pub mod broadphase;
-pub mod contact;
 pub mod contact_pass;
 pub mod gravity;
 pub mod integrate;
 pub mod prefetch;
-pub mod team;
 pub mod tether;
 pub mod watchdog;
 
@@ -19,5 +17,5 @@ pub const PAR_MIN_PARTICLES: usize = 100_000;
 /// parallel layer inside the step; rayon only sizes it, `team::threads`.)
 #[inline]
 pub fn parallel_pass(n: usize) -> bool {
-    n >= PAR_MIN_PARTICLES && team::threads() > 1
+    n >= PAR_MIN_PARTICLES && crate::team::threads() > 1
 }

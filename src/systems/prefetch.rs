@@ -68,7 +68,7 @@ fn parse_size(s: &str) -> Option<usize> {
 /// Whether the scan over `n` particles, on the current number of threads, should prefetch
 /// (a run's `Lists::prefetch`, set by `granlift bench --prefetch on|off`, overrides it).
 pub fn wanted(n: usize) -> bool {
-    worth_it(n, crate::systems::team::threads(), l2_bytes())
+    worth_it(n, crate::team::threads(), l2_bytes())
 }
 
 /// The rule: one thread's share of the hot arrays exceeds 4 L2 caches.

@@ -77,7 +77,7 @@ pub fn build_world(scene: &Scene, model: &Model) -> Result<World, BuildError> {
         .intruder
         .as_ref()
         .map(|i| {
-            super::intruder_lattice::centres(i, model.lx, model.lz)
+            crate::scene::intruder_lattice::centres(i, model.lx, model.lz)
                 .into_iter()
                 .map(|c| (crate::state::wrap_point(c, model.lx, model.lz), i))
                 .collect()

@@ -4,7 +4,7 @@ pub mod base;
 pub mod build;
 pub mod components;
 pub mod insert;
-pub mod intruder_lattice;
 pub mod packing;
+pub mod sync;
 
 pub use build::{BuildError, build_world};

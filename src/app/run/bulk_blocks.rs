@@ -16,10 +16,10 @@
 
 use super::Runner;
 use super::accumulators::base_floor;
-use crate::lift::stats::Average;
 use crate::probe::block_series::{BlockSeries, MergingBlocks};
 use crate::probe::cg_profiles::{Bagnold, CgProfiles, interpolate};
 use crate::probe::slab::{SlabAccumulator, surface_and_bulk};
+use crate::stats::Average;
 use serde::{Deserialize, Serialize};
 
 /// The figures of the slab blocks, in column order.
@@ -192,7 +192,7 @@ impl Runner<'_> {
         s += "\n";
         for k in 0..nb {
             let mut row = vec![format!("{:.6e}", slab.y0 + (k as f64 + 0.5) * slab.bin)];
-            let mut put = |a: Option<crate::lift::stats::Average>| match a {
+            let mut put = |a: Option<crate::stats::Average>| match a {
                 Some(a) => {
                     row.push(format!("{:.4e}", a.se));
                     row.push(format!("{:.1}", a.t_over_tau));

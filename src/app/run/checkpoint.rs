@@ -6,7 +6,7 @@
 use super::profiles::write_profiles;
 use super::{RunError, Runner, io};
 use crate::output::atomic::write_atomic;
-use crate::output::checkpoint::{self, CheckpointMeta, scene_hash};
+use crate::sim::checkpoint::{self, CheckpointMeta, scene_hash};
 
 impl Runner<'_> {
     pub(super) fn checkpoint(&mut self, wall_session: f64) -> Result<(), RunError> {

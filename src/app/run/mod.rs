@@ -27,10 +27,10 @@ mod summary;
 pub use accumulators::Observers;
 pub use profiles::write_profiles;
 
-use crate::output::checkpoint::CheckpointError;
 use crate::output::summary::Summary;
 use crate::scene::schema::Scene;
 use crate::sim::Sim;
+use crate::sim::checkpoint::CheckpointError;
 use crate::systems::watchdog;
 use accumulators::base_floor;
 use start::{clear_for_fresh_run, fresh, resume};

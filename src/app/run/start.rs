@@ -9,11 +9,11 @@
 use super::observers::{create_streams, reopen_streams};
 use super::{Observers, RunError, RunOptions, Streams, io};
 use crate::output::atomic::write_atomic;
-use crate::output::checkpoint::{self, scene_hash};
 use crate::output::run_folder;
 use crate::scene::schema::Scene;
 use crate::scene::to_ron;
 use crate::sim::Sim;
+use crate::sim::checkpoint::{self, scene_hash};
 use std::path::Path;
 
 /// A fresh run's folder: refused when it holds a run, unless `--force`, which removes

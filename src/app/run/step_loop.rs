@@ -1,5 +1,5 @@
 //! The step loop: "the runner only runs". One step at a time to the end of the run, each as
-//! its plan says ([`crate::schedule::ObserverSchedule::plan`], from the observers'
+//! its plan says ([`crate::sim::schedule::ObserverSchedule::plan`], from the observers'
 //! declarations in [`super::observers`]: fused or synchronous, which observers run); the
 //! watchdog, the signals
 //! (a checkpoint, then [`RunError::Interrupted`]), the adaptive stop (`time.until_se`), the

@@ -3,7 +3,7 @@
 //! problem pointed at the sweep field that causes it.
 
 use crate::app::sweep::{Sweep, case_scene, cases, dev_scene, ref_scene};
-use crate::scene::limits::*;
+use crate::limits::*;
 use crate::scene::schema::Scene;
 use crate::scene::validate::{Issue, Severity, validate};
 

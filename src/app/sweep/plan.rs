@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 pub const PLAN_RATE: f64 = 1.2e7;
 
 fn hash_of(scene: &Scene) -> String {
-    crate::output::checkpoint::scene_hash(scene)[..16].to_string()
+    crate::sim::checkpoint::scene_hash(scene)[..16].to_string()
 }
 
 /// Whether a run folder holds a finished run of `scene` (its `summary.json` records all
@@ -248,7 +248,7 @@ impl Plan {
         for t in self.all() {
             h.update(t.id().as_bytes());
             h.update(t.dir.to_string_lossy().as_bytes());
-            h.update(crate::output::checkpoint::scene_hash(&t.scene).as_bytes());
+            h.update(crate::sim::checkpoint::scene_hash(&t.scene).as_bytes());
             h.update(t.scene.time.duration.to_le_bytes());
         }
         h.finalize()

@@ -4,8 +4,8 @@
 
 use super::file::Sweep;
 use crate::lift::experiment::LiftResult;
-use crate::lift::stats::Average;
 use crate::output::atomic::write_atomic;
+use crate::stats::Average;
 use std::path::Path;
 
 /// Columns of `sweep.csv`: the original ones, then the statistics of every number (see

@@ -3,9 +3,7 @@
 //! resistance. The models of each slot are listed in `systems::contact::registry`, each
 //! defined in its own file beside its kernel.
 
-pub use crate::systems::contact::registry::{
-    DampingModel, NormalModel, RollingModel, TangentialModel,
-};
+pub use crate::contact::registry::{DampingModel, NormalModel, RollingModel, TangentialModel};
 use serde::{Deserialize, Serialize};
 
 /// The contact law: one sub-model per slot, as in LAMMPS' `pair_style granular`.

@@ -27,7 +27,7 @@ pub struct Intruder {
     /// Several identical tethered intruders at the same y0 on an nx × nz lattice (one per
     /// cell, centred on (x, z)); `None` is one intruder. Left out of the written form when
     /// absent, so that single-intruder scenes (and their hashes) are unchanged. See
-    /// `world/intruder_lattice.rs` and docs/statistics.md.
+    /// `scene/intruder_lattice.rs` and docs/statistics.md.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub lattice: Option<IntruderLattice>,
 }

@@ -18,6 +18,7 @@ mod intruder;
 mod neighbour;
 mod output;
 mod probes;
+pub mod reading;
 mod species;
 mod time;
 mod watchdog;

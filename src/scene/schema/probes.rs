@@ -74,7 +74,7 @@ pub struct PointProbe {
     /// The reading of Eq. (10) behind the probe's `p_pa` and `temperature_j` in an intruder
     /// run (default: Eq. 10 as written, all contacts, bed kinetic part, sphere volume).
     #[serde(default)]
-    pub reading: crate::probe::readings::Reading,
+    pub reading: super::reading::Reading,
 }
 
 /// The default w scan of the point probe: w/d̄ from 0.9 to 1.3.

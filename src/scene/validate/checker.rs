@@ -4,7 +4,7 @@
 //! ±90°, a vector's components, a friction coefficient).
 
 use super::{Issue, Severity};
-use crate::scene::limits::*;
+use crate::limits::*;
 use crate::scene::schema::*;
 
 pub(super) struct Checker {

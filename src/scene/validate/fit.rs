@@ -4,8 +4,8 @@
 
 use super::checker::Checker;
 use super::lattice::intruder_lattice;
+use crate::limits::*;
 use crate::scene::derived::{base_top, estimated_h_c};
-use crate::scene::limits::*;
 use crate::scene::resolve::{resolve, species_table};
 use crate::scene::schema::*;
 

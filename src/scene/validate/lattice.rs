@@ -8,7 +8,7 @@ use crate::scene::schema::*;
 /// The intruder lattice: 1 to 16 intruders along each axis, spaced so that neighbours start at
 /// least [`MIN_GAP_DP`] bed diameters apart (surface to surface).
 pub(super) fn intruder_lattice(c: &mut Checker, scene: &Scene, intr: &Intruder, d_p: f64) {
-    use crate::world::intruder_lattice::{MIN_GAP_DP, initial_gaps};
+    use crate::scene::intruder_lattice::{MIN_GAP_DP, initial_gaps};
     let Some(l) = intr.lattice else { return };
     for (k, n) in [("nx", l.nx), ("nz", l.nz)] {
         if !(1..=16).contains(&n) {

@@ -20,7 +20,7 @@ use fit::check_fit;
 use ranges::check_basic;
 use stability::check_time;
 
-pub use crate::scene::issue::{Issue, Severity};
+pub use crate::issue::{Issue, Severity};
 
 /// Validate a scene. Returns every problem found (errors and warnings).
 pub fn validate(scene: &Scene) -> Vec<Issue> {

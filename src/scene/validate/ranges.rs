@@ -1,10 +1,10 @@
 //! The numeric ranges: every field of the scene checked on its own (finite, positive where it
-//! must be, within the limits of [`crate::scene::limits`], cadences and start times sane,
+//! must be, within the limits of [`crate::limits`], cadences and start times sane,
 //! species named that exist), in the order of the schema; then a catch-all over every float
 //! of the scene, so that a field added later is at least finite.
 
 use super::checker::{Checker, check_angle, vector};
-use crate::scene::limits::*;
+use crate::limits::*;
 use crate::scene::schema::*;
 
 pub(super) fn check_basic(scene: &Scene, c: &mut Checker) {
@@ -71,9 +71,9 @@ pub(super) fn check_basic(scene: &Scene, c: &mut Checker) {
             );
         }
     }
-    // each slot's model checks its own fields (`systems/contact/<slot>_<model>.rs`)
+    // each slot's model checks its own fields (`contact/<slot>_<model>.rs`)
     {
-        use crate::systems::contact::field_checks::SlotIssues;
+        use crate::contact::field_checks::SlotIssues;
         let k = &scene.contact;
         k.normal
             .validate(&mut SlotIssues::new(&mut c.issues, "normal"));
@@ -83,9 +83,9 @@ pub(super) fn check_basic(scene: &Scene, c: &mut Checker) {
             .validate(&mut SlotIssues::new(&mut c.issues, "tangential"));
     }
     if let Some(r) = &scene.contact.rolling {
-        // the model's own checks (`systems/contact/rolling_*.rs`), then the combinations the
+        // the model's own checks (`contact/rolling_*.rs`), then the combinations the
         // engine compiles rolling resistance for (`systems::contact::with_law!`)
-        r.validate(&mut crate::systems::contact::field_checks::SlotIssues::new(
+        r.validate(&mut crate::contact::field_checks::SlotIssues::new(
             &mut c.issues,
             "rolling",
         ));

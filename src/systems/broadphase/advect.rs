@@ -5,7 +5,7 @@
 //! what the relative motion of two particles can add.
 
 use crate::state::{Centre, State};
-use crate::systems::team;
+use crate::team;
 
 /// Smallest and largest y of `x` (∞, −∞ when empty), on the team for many points.
 pub fn y_range<P: Centre + Sync>(x: &[P]) -> (f64, f64) {

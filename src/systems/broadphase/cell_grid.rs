@@ -9,7 +9,7 @@
 //! along the curve. The order depends on the grid only, never on the thread count.
 
 use super::counting_sort::counting_sort;
-use crate::systems::team::{self, SharedMut};
+use crate::team::{self, SharedMut};
 use glam::DVec3;
 
 /// Grid geometry and per-cell slot ranges.

@@ -6,7 +6,7 @@
 //! their places in order. Elements with equal keys therefore keep their order, and the result
 //! is that of the serial sort for any thread count.
 
-use crate::systems::team;
+use crate::team;
 
 /// Sort elements `0..n` by `key(i) < nk`, stably. `start` gets `nk + 1` entries, where
 /// each key's run begins (the last is `n`); `place(i, k)` is called once per element with
@@ -75,7 +75,7 @@ mod tests {
         let mut want: Vec<usize> = (0..n).collect();
         want.sort_by_key(|&i| keys[i]);
         for threads in 1..=3 {
-            let pool = crate::systems::team::pool(threads);
+            let pool = crate::team::pool(threads);
             let got = Mutex::new(vec![usize::MAX; n]);
             let (mut start, mut counts) = (vec![], vec![]);
             pool.install(|| {

@@ -12,7 +12,7 @@ use super::pair_list::{J_MASK, SsList};
 use super::{AdvectProfile, Lists, rows_threads};
 use crate::scene::resolve::Model;
 use crate::state::State;
-use crate::systems::team::{self, SharedMut};
+use crate::team::{self, SharedMut};
 use glam::DVec3;
 
 impl Lists {

@@ -16,7 +16,7 @@
 //! thread count and the same as the stash's.
 
 use super::pair_list::J_MASK;
-use crate::systems::team::{self, SharedMut};
+use crate::team::{self, SharedMut};
 use glam::DVec3;
 
 /// The previous list's rows, swapped out of the list before it is rebuilt, and the inverse

@@ -7,7 +7,7 @@
 //! Partner keys: mobile and glued spheres use their particle ids, walls `WALL_KEY - k`.
 
 use super::counting_sort::counting_sort;
-use crate::systems::team::SharedMut;
+use crate::team::SharedMut;
 use glam::DVec3;
 
 /// Stashed entries below which [`HistoryStash::finish`] runs on one thread.
@@ -174,7 +174,7 @@ mod tests {
         let mut want = raw.clone();
         want.sort_by_key(|e| e.0);
         for threads in 1..=3 {
-            let pool = crate::systems::team::pool(threads);
+            let pool = crate::team::pool(threads);
             let s = pool.install(|| {
                 let mut s = HistoryStash::default();
                 s.extend(&raw);

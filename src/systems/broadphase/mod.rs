@@ -31,7 +31,7 @@ pub use rebuild_test::{Accum, RebuildInputs, RebuildView};
 
 use crate::scene::resolve::Model;
 use crate::state::PermuteScratch;
-use crate::systems::team;
+use crate::team;
 use cell_grid::CellGrid;
 use glam::DVec3;
 use history_stash::HistoryStash;

@@ -9,7 +9,7 @@
 //! list order whatever the thread count.
 
 use super::cell_grid::CellGrid;
-use crate::systems::team::{self, Padded, SharedMut};
+use crate::team::{self, Padded, SharedMut};
 use glam::DVec3;
 
 /// j index bits of a list entry; the top 4 bits hold the image code.

@@ -8,7 +8,7 @@ use super::large::{build_extra, build_walls};
 use super::{AdvectProfile, Lists, history_carry, large};
 use crate::scene::resolve::Model;
 use crate::state::State;
-use crate::systems::team;
+use crate::team;
 use glam::DVec3;
 
 impl Lists {

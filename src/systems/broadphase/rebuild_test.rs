@@ -9,7 +9,7 @@ use super::Lists;
 use crate::scene::resolve::Model;
 use crate::scene::schema::Rebuild;
 use crate::state::State;
-use crate::systems::team;
+use crate::team;
 use glam::DVec3;
 
 /// Running maxima (and the sum, for MeanFlow) of the rebuild test.

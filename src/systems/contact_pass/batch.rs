@@ -2,10 +2,10 @@
 //! over all its lanes at once. The lane loop calls the scalar [`pair_force`] with the same
 //! IEEE operations per lane, so a batched contact has the bits of a scalar one.
 
-use crate::systems::contact::kernel::pair_force;
-use crate::systems::contact::params::PairParams;
-use crate::systems::contact::rolling::Rolling;
-use crate::systems::contact::traits::Law;
+use crate::contact::kernel::pair_force;
+use crate::contact::params::PairParams;
+use crate::contact::rolling::Rolling;
+use crate::contact::traits::Law;
 use glam::DVec3;
 
 /// Contacts per batch: 16 lanes of f64 (two AVX-512 registers, four AVX2 ones).

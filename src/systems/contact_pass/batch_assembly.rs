@@ -6,9 +6,9 @@
 use super::batch::{Batch, LANES, kernel_lanes};
 use super::pass_data::{BlockOut, Ctx, SsRefs};
 use super::work::PartnerKind;
+use crate::contact::rolling::Rolling;
+use crate::contact::traits::{Law, Tangential};
 use crate::systems::broadphase::pair_list::{CrossShare, J_MASK};
-use crate::systems::contact::rolling::Rolling;
-use crate::systems::contact::traits::{Law, Tangential};
 use glam::DVec3;
 
 /// Compute a batch and add its forces in contact order (the order of the list, whatever

@@ -4,16 +4,16 @@
 use super::batch::{Batch, LANES, kernel_lanes};
 #[cfg(target_arch = "x86_64")]
 use super::scan::simd_level;
-use crate::systems::contact::params::PairParams;
-use crate::systems::contact::traits::Law;
+use crate::contact::params::PairParams;
+use crate::contact::traits::Law;
 
 /// Time the batched kernel alone on `n` synthetic Table 1 contacts (for benches): returns
 /// seconds per contact.
 pub fn time_kernel_batched(n: usize, reps: usize) -> f64 {
-    use crate::systems::contact::damping_eq8::Eq8Damping;
-    use crate::systems::contact::normal_hertz::Hertz;
-    use crate::systems::contact::tangential_eq9_history::Eq9History;
-    use crate::systems::contact::traits::LawOf;
+    use crate::contact::damping_eq8::Eq8Damping;
+    use crate::contact::normal_hertz::Hertz;
+    use crate::contact::tangential_eq9_history::Eq9History;
+    use crate::contact::traits::LawOf;
     type Eq89 = LawOf<Hertz, Eq8Damping, Eq9History, false>;
     let pp = [PairParams {
         inv_4rstar: 200.0,

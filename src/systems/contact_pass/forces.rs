@@ -30,13 +30,13 @@ use super::pass_data::{BlockOut, Ctx, Rows, SsRefs};
 use super::scan::small_block;
 use super::work::{Arrive, Diag};
 pub use super::work::{ForceWork, PartnerKind};
+use crate::contact::rolling::Rolling;
+use crate::contact::traits::{Law, Tangential};
 use crate::scene::resolve::Model;
 use crate::state::{KinView, State};
 use crate::systems::broadphase::Lists;
-use crate::systems::contact::rolling::Rolling;
-use crate::systems::contact::traits::{Law, Tangential};
 use crate::systems::contact_pass::fused_end::{BlockArrays, FusedEnd};
-use crate::systems::team::{self, Padded, SharedMut};
+use crate::team::{self, Padded, SharedMut};
 use std::sync::atomic::Ordering;
 use std::time::Instant;
 

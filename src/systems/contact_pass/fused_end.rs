@@ -34,7 +34,7 @@ use crate::state::{Kin, State};
 use crate::systems::broadphase::pair_list::CrossShare;
 use crate::systems::broadphase::{Accum, Lists};
 use crate::systems::integrate::{self, Finish, Update};
-use crate::systems::team::{self, Padded, SharedMut};
+use crate::team::{self, Padded, SharedMut};
 use glam::DVec3;
 
 /// The end-of-step inputs taken out of the lists for the pass (the contact pass borrows the

@@ -10,12 +10,12 @@
 
 use super::pass_data::{Ctx, Rows};
 use super::work::{Diag, PartnerKind};
+use crate::contact::kernel::{PairOut, pair_force};
+use crate::contact::params::PairParams;
+use crate::contact::rolling::Rolling;
+use crate::contact::traits::{Law, Tangential};
 use crate::scene::resolve::WallSpec;
 use crate::systems::broadphase::large::{ExtraPair, WallPair, wall_distance};
-use crate::systems::contact::kernel::{PairOut, pair_force};
-use crate::systems::contact::params::PairParams;
-use crate::systems::contact::rolling::Rolling;
-use crate::systems::contact::traits::{Law, Tangential};
 use glam::DVec3;
 
 /// A pair outside the small–small list (branch vector `r`, radii summing to `rs`, relative

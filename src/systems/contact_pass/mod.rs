@@ -16,11 +16,11 @@ mod pass_data;
 pub mod scan;
 pub mod work;
 
+use crate::contact::law_spec::LawSpec;
+use crate::contact::with_law;
 use crate::scene::resolve::Model;
 use crate::state::State;
 use crate::systems::broadphase::Lists;
-use crate::systems::contact::law_spec::LawSpec;
-use crate::systems::contact::with_law;
 use forces::ForceWork;
 
 /// Evaluate all contacts with the law of `spec` (dispatch once per step to the

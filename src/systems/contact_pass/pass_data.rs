@@ -3,11 +3,11 @@
 //! one block's outputs.
 
 use super::work::Diag;
+use crate::contact::params::PairParams;
 use crate::scene::resolve::WallSpec;
 use crate::state::KinView;
 use crate::systems::broadphase::large::{ExtraPair, WallPair};
 use crate::systems::broadphase::pair_list::CrossShare;
-use crate::systems::contact::params::PairParams;
 use glam::DVec3;
 
 /// Read-only inputs of the pair loops.

@@ -6,9 +6,9 @@
 use super::batch::{Batch, LANES};
 use super::batch_assembly::flush;
 use super::pass_data::{BlockOut, Ctx, SsRefs};
+use crate::contact::rolling::Rolling;
+use crate::contact::traits::{Law, Tangential};
 use crate::systems::broadphase::pair_list::J_MASK;
-use crate::systems::contact::rolling::Rolling;
-use crate::systems::contact::traits::{Law, Tangential};
 use crate::systems::prefetch;
 use glam::DVec3;
 

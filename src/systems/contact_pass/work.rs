@@ -2,7 +2,7 @@
 //! the thermo output and the coarse-graining probes (contact count, largest overlap, one
 //! record per contact, the reactions on glued spheres and walls).
 
-use crate::systems::team::Padded;
+use crate::team::Padded;
 use glam::DVec3;
 use std::sync::atomic::{AtomicUsize, Ordering};
 

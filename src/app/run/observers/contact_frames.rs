@@ -7,7 +7,7 @@ use crate::app::run::{RunError, RunOptions, Runner, io};
 use crate::output::atomic::write_atomic;
 use crate::output::csv::CsvStream;
 use crate::scene::schema::Scene;
-use crate::schedule::{Cadence, Needs};
+use crate::sim::schedule::{Cadence, Needs};
 use crate::sim::Sim;
 
 /// A contact frame (`contacts.dump`).

@@ -3,7 +3,7 @@
 
 use super::RunObserver;
 use crate::app::run::Runner;
-use crate::schedule::{Cadence, Needs};
+use crate::sim::schedule::{Cadence, Needs};
 
 pub(super) struct End;
 

@@ -6,7 +6,7 @@ use super::RunObserver;
 use crate::app::run::{RunError, RunOptions, Runner, io};
 use crate::output::csv::CsvStream;
 use crate::scene::schema::Scene;
-use crate::schedule::{Cadence, Needs};
+use crate::sim::schedule::{Cadence, Needs};
 use crate::sim::Sim;
 
 /// A VTK frame and/or a dump frame.

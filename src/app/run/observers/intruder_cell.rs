@@ -5,7 +5,7 @@
 
 use super::RunObserver;
 use crate::app::run::{RunError, Runner};
-use crate::schedule::{Cadence, Needs};
+use crate::sim::schedule::{Cadence, Needs};
 use std::time::Instant;
 
 pub(super) struct IntruderCell;

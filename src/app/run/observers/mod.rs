@@ -5,7 +5,7 @@
 //! any, with its header ([`RunObserver::create`], [`RunObserver::reopen`]), and what it
 //! records ([`RunObserver::run`]) — plus one line in the registry below,
 //! `Name => file::Struct,`. From that line the macro makes the module, the [`Observer`] key (its position is the run order), the run's declarations
-//! (from which [`crate::schedule::ObserverSchedule::plan`] derives each step's plan, fused or
+//! (from which [`crate::sim::schedule::ObserverSchedule::plan`] derives each step's plan, fused or
 //! not), the streams a fresh run creates and a resume reopens, and the dispatch. Nothing else
 //! lists the observers, so a new one cannot be half added.
 //!
@@ -16,8 +16,8 @@
 use super::{RunError, RunOptions, Runner};
 use crate::output::csv::CsvStream;
 use crate::scene::schema::Scene;
-use crate::schedule::{Cadence, Declared, Needs, ObserverKey, ObserverSchedule, StepPlan};
 use crate::sim::Sim;
+use crate::sim::schedule::{Cadence, Declared, Needs, ObserverKey, ObserverSchedule, StepPlan};
 
 /// One observer of a run.
 trait RunObserver {
@@ -173,13 +173,13 @@ registry! {
 #[cfg(test)]
 mod tests {
     use super::Observer;
-    use crate::schedule::ObserverKey;
+    use crate::sim::schedule::ObserverKey;
 
-    /// `src/schedule/mod.rs`, the page that shows the order of every system, lists the
+    /// `src/sim/schedule/mod.rs`, the page that shows the order of every system, lists the
     /// observers in registry order: "IntruderCell" is "intruder cell" there.
     #[test]
     fn the_schedule_page_lists_the_registry_in_order() {
-        let page = include_str!("../../../schedule/mod.rs");
+        let page = include_str!("../../../sim/schedule/mod.rs");
         let table = &page[page.find("in this order").expect("the observers' table")..];
         // the rows: a name, then its description after a run of spaces
         let names: Vec<String> = table

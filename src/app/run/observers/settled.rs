@@ -5,7 +5,7 @@ use super::RunObserver;
 use crate::app::run::profiles::instant_profile;
 use crate::app::run::{RunError, Runner, base_floor};
 use crate::probe::slab::surface_and_bulk;
-use crate::schedule::{Cadence, Needs};
+use crate::sim::schedule::{Cadence, Needs};
 
 pub(super) struct Settled;
 

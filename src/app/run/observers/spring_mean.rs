@@ -4,7 +4,7 @@
 
 use super::RunObserver;
 use crate::app::run::{RunError, Runner};
-use crate::schedule::{Cadence, Needs};
+use crate::sim::schedule::{Cadence, Needs};
 
 pub(super) struct SpringMean;
 

@@ -9,7 +9,7 @@ use crate::app::run::streams::header_comments;
 use crate::app::run::{RunError, RunOptions, Runner, io};
 use crate::output::csv::CsvStream;
 use crate::scene::schema::Scene;
-use crate::schedule::{Cadence, Needs};
+use crate::sim::schedule::{Cadence, Needs};
 use crate::sim::Sim;
 
 /// The `tether.csv` row: every `output.tether_every` steps, with an intruder.
@@ -170,7 +170,7 @@ fn lattice_tether_row(sim: &Sim) -> Vec<String> {
             (sim.state.kin[s].x, sim.state.radius[s])
         })
         .collect();
-    let gap = crate::world::intruder_lattice::min_surface_gap(&spheres, sim.model.lx, sim.model.lz)
+    let gap = crate::scene::intruder_lattice::min_surface_gap(&spheres, sim.model.lx, sim.model.lz)
         .unwrap_or(f64::INFINITY);
     let mut row = vec![
         format!("{:.10e}", sim.time()),

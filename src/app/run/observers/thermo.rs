@@ -7,7 +7,7 @@ use crate::app::run::streams::header_comments;
 use crate::app::run::{RunError, RunOptions, Runner, io};
 use crate::output::csv::CsvStream;
 use crate::scene::schema::Scene;
-use crate::schedule::{Cadence, Needs};
+use crate::sim::schedule::{Cadence, Needs};
 use crate::sim::Sim;
 
 /// The `thermo.csv` row: every `output.thermo_every` steps.

@@ -138,7 +138,7 @@ pub fn pool(n: usize) -> rayon::ThreadPool {
 
 #[cfg(test)]
 mod tests {
-    use crate::systems::team::*;
+    use crate::team::*;
     use std::sync::atomic::{AtomicU64, Ordering};
 
     #[test]

@@ -71,7 +71,7 @@ pub fn drain_times(into: &mut PassTimes) {
 
 #[cfg(test)]
 mod tests {
-    use crate::systems::team::*;
+    use crate::team::*;
     use std::time::Duration;
 
     #[test]

@@ -1,9 +1,9 @@
 //! The checks a contact sub-model's `validate` runs on its own fields, each error at
-//! `contact.<slot>.<field>`, with the same messages and ranges ([`crate::scene::limits`]) as
+//! `contact.<slot>.<field>`, with the same messages and ranges ([`crate::limits`]) as
 //! the rest of the scene's validation.
 
-use crate::scene::issue::{Issue, Severity};
-use crate::scene::limits::{MAX_MU, MAX_STIFFNESS, Num, Range, non_negative_error, positive_error};
+use crate::issue::{Issue, Severity};
+use crate::limits::{MAX_MU, MAX_STIFFNESS, Num, Range, non_negative_error, positive_error};
 
 /// The issues of one slot (`normal`, `damping`, `tangential`, `rolling`) of `contact`.
 pub struct SlotIssues<'a> {

@@ -16,7 +16,7 @@ use super::params::PairParams;
 use super::rolling::Rolling;
 use super::tangential::TangentialSubModel;
 use super::traits::Tangential;
-use crate::scene::limits::MAX_DAMPING;
+use crate::limits::MAX_DAMPING;
 
 /// The scene's fields, `tangential: Eq9History(k_t: .., gamma_t: .., mu: ..)`: k_t [N/m], γ_t [(N/m)^(1/2)], μ [-].
 #[derive(Debug, Clone, Copy, PartialEq)]

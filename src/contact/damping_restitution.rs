@@ -36,7 +36,7 @@ impl DampingSubModel for RestitutionModel {
                 Some("e"),
                 format!(
                     "the restitution e must be in (0, 1], found {}",
-                    crate::scene::limits::Num(e)
+                    crate::limits::Num(e)
                 ),
                 Some(
                     "e = 1 is elastic; for no damping at all you may also write `damping: Undamped`"

@@ -63,7 +63,7 @@ pub trait RollingSubModel {
 }
 
 /// Generates, from one line per model (`Variant { fields } => file::Model,`, the model's
-/// struct in `systems/contact/file.rs`, with the same fields), the scene
+/// struct in `contact/file.rs`, with the same fields), the scene
 /// enum `RollingModel` (variant `Variant(field: value, ..)` in RON), `RollingKind`, the
 /// validation, the mixing and the kernel dispatch `dispatch_rolling!`.
 macro_rules! register_rolling {
@@ -91,20 +91,20 @@ macro_rules! register_rolling {
                 }
             }
             /// The model's errors, if any.
-            pub fn validate(&self, c: &mut $crate::systems::contact::field_checks::SlotIssues) {
-                use $crate::systems::contact::rolling::RollingSubModel;
+            pub fn validate(&self, c: &mut $crate::contact::field_checks::SlotIssues) {
+                use $crate::contact::rolling::RollingSubModel;
                 match *self {
                     $(RollingModel::$v { $($f),* } => {
-                        RollingSubModel::validate(&$crate::systems::contact::$file::$m { $($f),* }, c)
+                        RollingSubModel::validate(&$crate::contact::$file::$m { $($f),* }, c)
                     })*
                 }
             }
             /// The parameters of a pair of effective radius `rstar` and mass `mstar`.
-            pub fn mix(&self, rstar: f64, mstar: f64) -> $crate::systems::contact::params::RollingParams {
-                use $crate::systems::contact::rolling::RollingSubModel;
+            pub fn mix(&self, rstar: f64, mstar: f64) -> $crate::contact::params::RollingParams {
+                use $crate::contact::rolling::RollingSubModel;
                 match *self {
                     $(RollingModel::$v { $($f),* } => {
-                        RollingSubModel::mix(&$crate::systems::contact::$file::$m { $($f),* }, rstar, mstar)
+                        RollingSubModel::mix(&$crate::contact::$file::$m { $($f),* }, rstar, mstar)
                     })*
                 }
             }
@@ -113,10 +113,10 @@ macro_rules! register_rolling {
         impl RollingKind {
             /// Whether the kernel keeps a rolling history per contact.
             pub fn history(self) -> bool {
-                use $crate::systems::contact::rolling::{Rolling, RollingSubModel};
+                use $crate::contact::rolling::{Rolling, RollingSubModel};
                 match self {
                     RollingKind::None => false,
-                    $(RollingKind::$v => <<$crate::systems::contact::$file::$m as RollingSubModel>::Kernel as Rolling>::HISTORY,)*
+                    $(RollingKind::$v => <<$crate::contact::$file::$m as RollingSubModel>::Kernel as Rolling>::HISTORY,)*
                 }
             }
         }
@@ -126,12 +126,12 @@ macro_rules! register_rolling {
         macro_rules! dispatch_rolling {
             ($kind:expr, $r:ident => $e:expr) => {
                 match $kind {
-                    $crate::systems::contact::registry::RollingKind::None => {
-                        type $r = $crate::systems::contact::rolling::NoRolling;
+                    $crate::contact::registry::RollingKind::None => {
+                        type $r = $crate::contact::rolling::NoRolling;
                         $e
                     }
-                    $($crate::systems::contact::registry::RollingKind::$v => {
-                        type $r = <$crate::systems::contact::$file::$m as $crate::systems::contact::rolling::RollingSubModel>::Kernel;
+                    $($crate::contact::registry::RollingKind::$v => {
+                        type $r = <$crate::contact::$file::$m as $crate::contact::rolling::RollingSubModel>::Kernel;
                         $e
                     })*
                 }

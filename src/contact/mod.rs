@@ -38,11 +38,11 @@ pub mod traits;
 /// frictionless model, so no law that cannot run is compiled).
 macro_rules! with_law {
     ($spec:expr, $l:ident => $e:expr) => {{
-        use $crate::systems::contact::registry::{
+        use $crate::contact::registry::{
             RollingKind, dispatch_damping, dispatch_normal, dispatch_rolling, dispatch_tangential,
         };
-        use $crate::systems::contact::traits::{LawOf, Tangential};
-        let spec: $crate::systems::contact::law_spec::LawSpec = $spec;
+        use $crate::contact::traits::{LawOf, Tangential};
+        let spec: $crate::contact::law_spec::LawSpec = $spec;
         dispatch_normal!(spec.normal, N => dispatch_damping!(spec.damping, N, D => {
             dispatch_tangential!(spec.tangential, T => {
                 if spec.rolling != RollingKind::None {

@@ -7,7 +7,7 @@ use super::params::PairParams;
 use super::rolling::Rolling;
 use super::tangential::TangentialSubModel;
 use super::traits::Tangential;
-use crate::scene::limits::MAX_DAMPING;
+use crate::limits::MAX_DAMPING;
 
 /// The scene's fields, `tangential: LinearHistory(k_t: .., eta_t: .., mu: ..)`: k_t [N/m], η_t [kg/s], μ [-].
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -43,7 +43,7 @@ pub fn reduce<T: Send, P: Fn(Range<usize>) -> T + Sync, M: Fn(T, T) -> T + Sync>
 
 #[cfg(test)]
 mod tests {
-    use crate::systems::team::*;
+    use crate::team::*;
 
     /// Every element is visited once, with its own index, on any team size (odd lengths
     /// too, whose shares differ by one).

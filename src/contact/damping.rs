@@ -47,23 +47,23 @@ macro_rules! register_damping {
                 }
             }
             /// The model's errors, if any.
-            pub fn validate(&self, c: &mut $crate::systems::contact::field_checks::SlotIssues) {
-                use $crate::systems::contact::damping::DampingSubModel;
+            pub fn validate(&self, c: &mut $crate::contact::field_checks::SlotIssues) {
+                use $crate::contact::damping::DampingSubModel;
                 match *self {
-                    $(DampingModel::$v $({ $($f),* })? => $crate::systems::contact::$file::$m { $($($f),*)? }.validate(c),)*
+                    $(DampingModel::$v $({ $($f),* })? => $crate::contact::$file::$m { $($($f),*)? }.validate(c),)*
                 }
             }
             /// Its parameter of a pair of effective radius `rstar` and mass `mstar`.
             pub fn mix(
                 &self,
-                normal: &$crate::systems::contact::registry::NormalModel,
-                p: &mut $crate::systems::contact::params::PairParams,
+                normal: &$crate::contact::registry::NormalModel,
+                p: &mut $crate::contact::params::PairParams,
                 rstar: f64,
                 mstar: f64,
             ) {
-                use $crate::systems::contact::damping::DampingSubModel;
+                use $crate::contact::damping::DampingSubModel;
                 match *self {
-                    $(DampingModel::$v $({ $($f),* })? => $crate::systems::contact::$file::$m { $($($f),*)? }.mix(normal, p, rstar, mstar),)*
+                    $(DampingModel::$v $({ $($f),* })? => $crate::contact::$file::$m { $($($f),*)? }.mix(normal, p, rstar, mstar),)*
                 }
             }
         }
@@ -73,8 +73,8 @@ macro_rules! register_damping {
         macro_rules! dispatch_damping {
             ($kind:expr, $n:ty, $d:ident => $e:expr) => {
                 match $kind {
-                    $($crate::systems::contact::registry::DampingKind::$v => {
-                        type $d = <$crate::systems::contact::$file::$m as $crate::systems::contact::damping::DampingSubModel>::Kernel<$n>;
+                    $($crate::contact::registry::DampingKind::$v => {
+                        type $d = <$crate::contact::$file::$m as $crate::contact::damping::DampingSubModel>::Kernel<$n>;
                         $e
                     })*
                 }

@@ -10,7 +10,7 @@ use super::field_checks::SlotIssues;
 use super::params::PairParams;
 use super::registry::NormalModel;
 use super::traits::{Damping, Normal};
-use crate::scene::limits::MAX_DAMPING;
+use crate::limits::MAX_DAMPING;
 
 /// The scene's fields (`damping: Eq8(gamma_n: ..)`): γ_n [(N/m)^(1/2)].
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -45,17 +45,17 @@ macro_rules! register_tangential {
                 }
             }
             /// The model's errors, if any.
-            pub fn validate(&self, c: &mut $crate::systems::contact::field_checks::SlotIssues) {
-                use $crate::systems::contact::tangential::TangentialSubModel;
+            pub fn validate(&self, c: &mut $crate::contact::field_checks::SlotIssues) {
+                use $crate::contact::tangential::TangentialSubModel;
                 match *self {
-                    $(TangentialModel::$v $({ $($f),* })? => $crate::systems::contact::$file::$m { $($($f),*)? }.validate(c),)*
+                    $(TangentialModel::$v $({ $($f),* })? => $crate::contact::$file::$m { $($($f),*)? }.validate(c),)*
                 }
             }
             /// Its parameters of a pair of effective radius `rstar` and mass `mstar`.
-            pub fn mix(&self, p: &mut $crate::systems::contact::params::PairParams, rstar: f64, mstar: f64) {
-                use $crate::systems::contact::tangential::TangentialSubModel;
+            pub fn mix(&self, p: &mut $crate::contact::params::PairParams, rstar: f64, mstar: f64) {
+                use $crate::contact::tangential::TangentialSubModel;
                 match *self {
-                    $(TangentialModel::$v $({ $($f),* })? => $crate::systems::contact::$file::$m { $($($f),*)? }.mix(p, rstar, mstar),)*
+                    $(TangentialModel::$v $({ $($f),* })? => $crate::contact::$file::$m { $($($f),*)? }.mix(p, rstar, mstar),)*
                 }
             }
         }
@@ -64,9 +64,9 @@ macro_rules! register_tangential {
             /// Whether the kernel keeps a tangential history per contact (false: no
             /// tangential force, no torques).
             pub fn history(self) -> bool {
-                use $crate::systems::contact::{tangential::TangentialSubModel, traits::Tangential};
+                use $crate::contact::{tangential::TangentialSubModel, traits::Tangential};
                 match self {
-                    $(TangentialKind::$v => <<$crate::systems::contact::$file::$m as TangentialSubModel>::Kernel as Tangential>::HISTORY,)*
+                    $(TangentialKind::$v => <<$crate::contact::$file::$m as TangentialSubModel>::Kernel as Tangential>::HISTORY,)*
                 }
             }
         }
@@ -76,8 +76,8 @@ macro_rules! register_tangential {
         macro_rules! dispatch_tangential {
             ($kind:expr, $t:ident => $e:expr) => {
                 match $kind {
-                    $($crate::systems::contact::registry::TangentialKind::$v => {
-                        type $t = <$crate::systems::contact::$file::$m as $crate::systems::contact::tangential::TangentialSubModel>::Kernel;
+                    $($crate::contact::registry::TangentialKind::$v => {
+                        type $t = <$crate::contact::$file::$m as $crate::contact::tangential::TangentialSubModel>::Kernel;
                         $e
                     })*
                 }

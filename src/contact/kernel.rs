@@ -132,7 +132,7 @@ pub fn pair_force<L: Law>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::systems::contact::{
+    use crate::contact::{
         damping_eq8::Eq8Damping, normal_hertz::Hertz, tangential_eq9_history::Eq9History,
         traits::LawOf,
     };

@@ -1,6 +1,6 @@
 //! Per-stage wall time, printed at the end of a run like LAMMPS' timing breakdown.
 
-use crate::systems::team::PassTimes;
+use crate::team::PassTimes;
 use std::time::Duration;
 
 /// Sections of the breakdown, in print order.
@@ -60,12 +60,12 @@ impl Timers {
     /// Start afresh (pass times of this thread not yet taken are dropped too).
     pub fn reset(&mut self) {
         *self = Timers::default();
-        crate::systems::team::drain_times(&mut PassTimes::default());
+        crate::team::drain_times(&mut PassTimes::default());
     }
     /// Take the thread team's pass times since the last call into section `name`.
     #[inline]
     pub fn add_passes(&mut self, name: &str) {
-        crate::systems::team::drain_times(&mut self.passes[Self::index(name)]);
+        crate::team::drain_times(&mut self.passes[Self::index(name)]);
     }
     /// Account one pass that did the contacts and then the end of step
     /// ([`crate::systems::contact_pass::fused_end`]), `wall` long, in which thread b's contacts took
@@ -79,7 +79,7 @@ impl Timers {
     pub fn add_fused(&mut self, wall: Duration, split: impl Iterator<Item = (f64, f64)> + Clone) {
         let p = &mut self.fused;
         p.clear();
-        crate::systems::team::drain_times(p);
+        crate::team::drain_times(p);
         let cmax = split.clone().fold(0.0, |m, s| s.0.max(m)).min(p.critical);
         let rest = p.critical - cmax;
         let (c, e) = (Self::index("contact"), Self::index("integrate"));

@@ -1,10 +1,14 @@
 //! A simulation: the scene, its resolved model, the World, the dense state, the workspace
 //! and the schedule.
 
-use crate::output::timing::Timers;
+pub mod checkpoint;
+pub mod schedule;
+pub mod timing;
+
+use self::schedule::Schedule;
+use self::timing::Timers;
 use crate::scene::resolve::{Model, resolve};
 use crate::scene::schema::Scene;
-use crate::schedule::{self, Schedule};
 use crate::state::State;
 use crate::systems::broadphase::Lists;
 use crate::systems::contact_pass::forces::ForceWork;
@@ -90,7 +94,7 @@ impl Sim {
     /// A simulation continuing from a checkpoint of the same scene.
     pub fn from_checkpoint(
         scene: Scene,
-        ck: &crate::output::checkpoint::Checkpoint,
+        ck: &crate::sim::checkpoint::Checkpoint,
     ) -> Result<Sim, BuildError> {
         let model = resolve(&scene);
         let world = build_world(&scene, &model)?;
@@ -118,7 +122,7 @@ impl Sim {
     fn restore(
         &mut self,
         st: State,
-        ck: &crate::output::checkpoint::Checkpoint,
+        ck: &crate::sim::checkpoint::Checkpoint,
         history: &[(u32, u32, glam::DVec3)],
         roll: &[(u32, u32, glam::DVec3)],
     ) {
@@ -144,7 +148,7 @@ impl Sim {
     /// (same base); their ids are renumbered to this scene's.
     pub fn warm_start(
         scene: Scene,
-        ck: &crate::output::checkpoint::Checkpoint,
+        ck: &crate::sim::checkpoint::Checkpoint,
     ) -> Result<Sim, BuildError> {
         let model = resolve(&scene);
         let world = build_world(&scene, &model)?;
@@ -193,7 +197,7 @@ impl Sim {
                     .clone()
                     .unwrap_or_else(|| unreachable!("a tether comes from the intruder"));
                 let centres =
-                    crate::world::intruder_lattice::centres(&i, sim.model.lx, sim.model.lz);
+                    crate::scene::intruder_lattice::centres(&i, sim.model.lx, sim.model.lz);
                 let mut all = crate::world::insert::Insertion::default();
                 for (t, centre) in missing.iter().zip(centres) {
                     let ins = crate::world::insert::insert_intruder(
@@ -216,7 +220,7 @@ impl Sim {
                 sim.inserted = Some(all);
                 sim.lists
                     .rebuild_with_histories(&mut sim.state, &sim.model, &history, &roll);
-                crate::schedule::prime(&mut sim);
+                crate::sim::schedule::prime(&mut sim);
             }
         }
         sim.sync_world();

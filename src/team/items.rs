@@ -79,7 +79,7 @@ fn take(q: &AtomicU64, front: bool) -> Option<usize> {
 
 #[cfg(test)]
 mod tests {
-    use crate::systems::team::*;
+    use crate::team::*;
     use std::sync::atomic::{AtomicU64, Ordering};
     use std::time::Duration;
 

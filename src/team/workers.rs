@@ -202,7 +202,7 @@ impl Drop for Team {
 
 #[cfg(test)]
 mod tests {
-    use crate::systems::team::*;
+    use crate::team::*;
     use std::sync::atomic::{AtomicU64, Ordering};
 
     #[test]

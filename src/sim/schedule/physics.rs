@@ -1,4 +1,4 @@
-//! The physics systems of a step and their order (the module doc of [`crate::schedule`]
+//! The physics systems of a step and their order (the module doc of [`crate::sim::schedule`]
 //! shows the whole step); [`Phase`] is the only record of a fused step's state.
 
 use crate::sim::Sim;

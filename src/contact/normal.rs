@@ -25,7 +25,7 @@ pub trait NormalSubModel {
 }
 
 /// Generates, from one line per model (`Variant { fields } => file::Model,`, the model's
-/// struct in `systems/contact/file.rs`, with the same fields), the scene enum `NormalModel`
+/// struct in `contact/file.rs`, with the same fields), the scene enum `NormalModel`
 /// (`Variant(field: value, ..)` in RON), `NormalKind`, the validation, the mixing and the
 /// kernel dispatch `dispatch_normal!(kind, N => expr)`.
 macro_rules! register_normal {
@@ -51,24 +51,24 @@ macro_rules! register_normal {
                 }
             }
             /// The model's errors, if any.
-            pub fn validate(&self, c: &mut $crate::systems::contact::field_checks::SlotIssues) {
-                use $crate::systems::contact::normal::NormalSubModel;
+            pub fn validate(&self, c: &mut $crate::contact::field_checks::SlotIssues) {
+                use $crate::contact::normal::NormalSubModel;
                 match *self {
-                    $(NormalModel::$v { $($f),* } => $crate::systems::contact::$file::$m { $($f),* }.validate(c),)*
+                    $(NormalModel::$v { $($f),* } => $crate::contact::$file::$m { $($f),* }.validate(c),)*
                 }
             }
             /// Its parameters of a pair of effective radius `rstar` and mass `mstar`.
-            pub fn mix(&self, p: &mut $crate::systems::contact::params::PairParams, rstar: f64, mstar: f64) {
-                use $crate::systems::contact::normal::NormalSubModel;
+            pub fn mix(&self, p: &mut $crate::contact::params::PairParams, rstar: f64, mstar: f64) {
+                use $crate::contact::normal::NormalSubModel;
                 match *self {
-                    $(NormalModel::$v { $($f),* } => $crate::systems::contact::$file::$m { $($f),* }.mix(p, rstar, mstar),)*
+                    $(NormalModel::$v { $($f),* } => $crate::contact::$file::$m { $($f),* }.mix(p, rstar, mstar),)*
                 }
             }
             /// [`NormalSubModel::restitution_dashpot`] of the model.
             pub fn restitution_dashpot(&self, beta_abs: f64, mstar: f64) -> f64 {
-                use $crate::systems::contact::normal::NormalSubModel;
+                use $crate::contact::normal::NormalSubModel;
                 match *self {
-                    $(NormalModel::$v { $($f),* } => $crate::systems::contact::$file::$m { $($f),* }.restitution_dashpot(beta_abs, mstar),)*
+                    $(NormalModel::$v { $($f),* } => $crate::contact::$file::$m { $($f),* }.restitution_dashpot(beta_abs, mstar),)*
                 }
             }
         }
@@ -78,8 +78,8 @@ macro_rules! register_normal {
         macro_rules! dispatch_normal {
             ($kind:expr, $n:ident => $e:expr) => {
                 match $kind {
-                    $($crate::systems::contact::registry::NormalKind::$v => {
-                        type $n = <$crate::systems::contact::$file::$m as $crate::systems::contact::normal::NormalSubModel>::Kernel;
+                    $($crate::contact::registry::NormalKind::$v => {
+                        type $n = <$crate::contact::$file::$m as $crate::contact::normal::NormalSubModel>::Kernel;
                         $e
                     })*
                 }
