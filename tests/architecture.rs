@@ -24,7 +24,11 @@ fn no_source_file_is_over_600_lines() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let mut files = vec![];
     rust_files(&root.join("src"), &mut files);
-    assert!(files.len() > 100, "found only {} files under src/", files.len());
+    assert!(
+        files.len() > 100,
+        "found only {} files under src/",
+        files.len()
+    );
     let long: Vec<String> = files
         .iter()
         .filter_map(|p| {
@@ -38,7 +42,8 @@ fn no_source_file_is_over_600_lines() {
 fn cycles_at(depth: u32, layers: bool) -> String {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let mut cmd = Command::new("python3");
-    cmd.arg("docs/tools/module_cycles.py").arg(depth.to_string());
+    cmd.arg("docs/tools/module_cycles.py")
+        .arg(depth.to_string());
     if layers {
         cmd.arg("--layers");
     }
@@ -58,7 +63,10 @@ fn cycles_at(depth: u32, layers: bool) -> String {
 fn no_import_cycle_at_any_depth() {
     for depth in 1..=4 {
         let out = cycles_at(depth, false);
-        assert!(out.trim().is_empty(), "import cycles at depth {depth}:\n{out}");
+        assert!(
+            out.trim().is_empty(),
+            "import cycles at depth {depth}:\n{out}"
+        );
     }
 }
 
@@ -67,10 +75,9 @@ fn no_import_cycle_at_any_depth() {
 #[test]
 fn the_top_level_layers_are_those_the_architecture_page_states() {
     let out = cycles_at(1, true);
-    let page = std::fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/architecture.md"),
-    )
-    .unwrap();
+    let page =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/architecture.md"))
+            .unwrap();
     let mut n = 0;
     for line in out.lines() {
         n += 1;
@@ -91,8 +98,16 @@ fn the_cycle_checker_finds_a_planted_cycle() {
     std::fs::create_dir_all(dir.join("src/a")).unwrap();
     std::fs::create_dir_all(dir.join("src/b")).unwrap();
     std::fs::write(dir.join("src/lib.rs"), "pub mod a;\npub mod b;\n").unwrap();
-    std::fs::write(dir.join("src/a/mod.rs"), "use crate::b::Y;\npub struct X;\n").unwrap();
-    std::fs::write(dir.join("src/b/mod.rs"), "use crate::a::X;\npub struct Y;\n").unwrap();
+    std::fs::write(
+        dir.join("src/a/mod.rs"),
+        "use crate::b::Y;\npub struct X;\n",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("src/b/mod.rs"),
+        "use crate::a::X;\npub struct Y;\n",
+    )
+    .unwrap();
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/tools/module_cycles.py");
     let out = Command::new("python3")
         .arg(&script)

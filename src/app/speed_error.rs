@@ -217,6 +217,7 @@ fn lift_run(
         x: None,
         z: None,
         lattice: None,
+        k_z: None,
     });
     let mut sim = Sim::warm_start(scene, ck).map_err(|e| e.0)?;
     // re-equilibration after the insertion: a tenth of the average, 5 ms to 1 s

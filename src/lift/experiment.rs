@@ -91,6 +91,9 @@ pub struct LiftResult {
     pub min_gap_over_dp: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub gap_valid: Option<bool>,
+    /// The intruders' lane spring k_z [N/m] (`None`: free in z, the paper's set-up).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lane_k_z: Option<f64>,
     /// What made this evaluation (commit, compiler, threads, CPU).
     #[serde(default)]
     pub provenance: crate::output::provenance::Provenance,
@@ -237,6 +240,7 @@ pub fn evaluate(dir: &Path, reference: Option<&Path>, sigma: f64) -> Result<Lift
         provenance: crate::output::provenance::Provenance::current(),
         ..Default::default()
     };
+    r.lane_k_z = intr.k_z;
     if let Some(l) = intr.lattice {
         use crate::scene::intruder_lattice::MIN_GAP_DP;
         r.lattice = Some([l.nx, l.nz]);

@@ -82,6 +82,7 @@ mod tests {
             x: None,
             z: None,
             lattice: Some(IntruderLattice { nx, nz }),
+            k_z: None,
         }
     }
 

@@ -66,6 +66,9 @@ impl Sim {
                 id: id.0,
                 k_s: t.k_s,
                 y0: t.y0,
+                k_z: t.k_z,
+                z0: t.z0,
+                lz: model.lz,
             })
             .collect();
         // in id order (the intruder lattice's order), whatever the World's storage order

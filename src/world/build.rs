@@ -172,6 +172,8 @@ pub fn build_world(scene: &Scene, model: &Model) -> Result<World, BuildError> {
             Tether {
                 k_s: i.k_s,
                 y0: i.y0,
+                k_z: i.k_z.unwrap_or(0.0),
+                z0: c.z,
             },
         ));
         next_id += 1;

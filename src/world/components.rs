@@ -48,13 +48,18 @@ pub struct Glued;
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Intruder;
 
-/// A virtual spring on the y coordinate: F_s = −k_s (y − y0) e_y.
+/// A virtual spring on the y coordinate, F_s = −k_s (y − y0) e_y, and optionally a lane
+/// spring in z, F_z = −k_z (z − z0) e_z.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Tether {
     /// Spring constant [N/m].
     pub k_s: f64,
     /// Anchor height [m].
     pub y0: f64,
+    /// Lane spring constant [N/m]; 0: free in z.
+    pub k_z: f64,
+    /// Lane position [m] (the z of the insertion).
+    pub z0: f64,
 }
 
 /// A flat wall: the plane y = `y`, particles above it if `up`.

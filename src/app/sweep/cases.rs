@@ -1,4 +1,4 @@
-//! The cases of a sweep (every d_I/d_p × ρ_I/ρ_p × θ × y0 × seed × lattice) and the
+//! The cases of a sweep (every d_I/d_p × ρ_I/ρ_p × θ × y0 × seed × lattice × lane spring) and the
 //! scenes derived for them from the base scene: the developing run of (θ, seed), its
 //! reference run (the point probe at y0 for every d_I, the CG profiles) and each intruder
 //! case, which starts from the developed state with its intruder inserted.
@@ -16,18 +16,25 @@ pub struct Case {
     pub seed: u64,
     /// Intruders along x and z (1 × 1: one).
     pub lattice: (u32, u32),
+    /// Lane spring k_z [N/m] of every intruder; 0: free in z (the paper's set-up).
+    pub lane_k_z: f64,
 }
 
 impl Case {
-    /// The case's name in folders and files; a lattice case ends in `_L{nx}x{nz}` (a single
+    /// The case's name in folders and files; a lattice case ends in `_L{nx}x{nz}`, a case
+    /// with a lane spring in `_kz{k_z}` (a single
     /// intruder's tag is as before lattices existed).
     pub fn tag(&self) -> String {
         let l = match self.lattice {
             (1, 1) => String::new(),
             (nx, nz) => format!("_L{nx}x{nz}"),
         };
+        let kz = match self.lane_k_z {
+            0.0 => String::new(),
+            k => format!("_kz{k}"),
+        };
         format!(
-            "d{}_r{}_th{}_y{}_s{}{l}",
+            "d{}_r{}_th{}_y{}_s{}{l}{kz}",
             self.d, self.rho, self.theta, self.y0, self.seed
         )
     }
@@ -50,14 +57,17 @@ pub fn cases(sw: &Sweep, base: &Scene) -> Vec<Case> {
                 for &rho in &sw.rho_ratio {
                     for &d in &sw.d_over_dp {
                         for l in &sw.lattices {
-                            v.push(Case {
-                                d,
-                                rho,
-                                theta,
-                                y0,
-                                seed,
-                                lattice: (l.nx, l.nz),
-                            });
+                            for &lane_k_z in &sw.lane_k_z {
+                                v.push(Case {
+                                    d,
+                                    rho,
+                                    theta,
+                                    y0,
+                                    seed,
+                                    lattice: (l.nx, l.nz),
+                                    lane_k_z,
+                                });
+                            }
                         }
                     }
                 }
@@ -143,6 +153,7 @@ pub fn case_scene(sw: &Sweep, base: &Scene, c: &Case) -> Scene {
             (1, 1) => None,
             (nx, nz) => Some(IntruderLattice { nx, nz }),
         },
+        k_z: (c.lane_k_z > 0.0).then_some(c.lane_k_z),
     });
     s.output.profiles.start = Some(t0);
     s.output.tether_every = CASE_TETHER_EVERY;

@@ -120,6 +120,14 @@ pub fn check_numbers(sw: &Sweep) -> Vec<Issue> {
         "the tether stiffness",
         Range::non_negative(MAX_STIFFNESS, "N/m"),
     );
+    list(
+        o,
+        "lane_k_z",
+        &sw.lane_k_z,
+        "a lane spring constant (0: free in z)",
+        Range::non_negative(MAX_STIFFNESS, "N/m"),
+        false,
+    );
     if sw.probe_every == 0 {
         o.push(err(
             &["probe_every"],
@@ -147,6 +155,7 @@ fn source_field(sw: &Sweep, path: &[String], case: Option<(usize, usize, usize)>
         (q, Some((_, r, _))) if q.starts_with("intruder.density") => idx("rho_ratio", r),
         (q, Some((_, _, y))) if q.starts_with("intruder.y0") => idx("y0", y),
         (q, Some(_)) if q.starts_with("intruder.k_s") => vec!["k_s".into()],
+        (q, Some(_)) if q.starts_with("intruder.k_z") => vec!["lane_k_z".into()],
         (q, _) if q.starts_with("probes.point.reference_diameters") => vec!["d_over_dp".into()],
         (q, _) if q.starts_with("probes.point.y") || q.starts_with("probes.w_study.y") => {
             vec!["y0".into()]

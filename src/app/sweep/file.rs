@@ -55,11 +55,20 @@ pub struct Sweep {
     /// intruders at y0, see docs/statistics.md); default one intruder.
     #[serde(default = "one_intruder")]
     pub lattices: Vec<IntruderLattice>,
+    /// Lane springs k_z [N/m]: every case is run with each (0: free in z, the paper's
+    /// set-up; k_z > 0 holds each intruder to the z of its insertion, so that a lattice's
+    /// intruders cannot drift into one another; docs/statistics.md); default [0.0].
+    #[serde(default = "free_in_z")]
+    pub lane_k_z: Vec<f64>,
     /// Adaptive stop of every case: `UntilSe(se, check_every)` ends a case when its lift SE
     /// reaches `se` (checked at multiples of `check_every` steps, a multiple of the cases'
     /// tether cadence of 10 steps); `measure` is then the cap. See docs/statistics.md.
     #[serde(default)]
     pub until_se: Option<UntilSe>,
+}
+
+fn free_in_z() -> Vec<f64> {
+    vec![0.0]
 }
 
 fn one_intruder() -> Vec<IntruderLattice> {

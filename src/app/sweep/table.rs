@@ -20,7 +20,7 @@ neutral_rho_i_over_rho_p_se,neutral_rho_i_over_rho_p_avg_s,\
 jing_se,vdv_b130_se,vdv_b93_se,archimedes_se,\
 intruders,min_gap_over_dp,gap_valid,\
 phi_se,phi_avg_s,phi_tau_s,phi_i_se,phi_i_avg_s,phi_i_tau_s,i_theta_se,i_theta_avg_s,i_theta_tau_s,mu_bulk_se,mu_bulk_avg_s,mu_bulk_tau_s,\
-p0_hydrostatic_pa,p0_hydrostatic_pa_se";
+p0_hydrostatic_pa,p0_hydrostatic_pa_se,lane_k_z";
 
 fn csv_row(r: &LiftResult) -> String {
     let o = |v: Option<f64>| v.map(|x| format!("{x:.6e}")).unwrap_or_default();
@@ -101,9 +101,10 @@ fn csv_row(r: &LiftResult) -> String {
         };
     }
     row += &format!(
-        ",{},{}",
+        ",{},{},{}",
         o(r.p0_hydrostatic_pa),
-        o(r.p0_hydrostatic_avg.map(|a| a.se))
+        o(r.p0_hydrostatic_avg.map(|a| a.se)),
+        r.lane_k_z.unwrap_or(0.0)
     );
     row
 }
@@ -124,6 +125,7 @@ pub fn seed_table(rs: &[&LiftResult]) -> String {
             r.rho_i_over_rho_p,
             r.d_over_dp,
             r.lattice.map_or(1, |[nx, nz]| nx * nz),
+            r.lane_k_z.map(f64::to_bits),
         )
     };
     let mut k = 0;
@@ -194,6 +196,7 @@ pub fn write_table(
     s += "# lift = F_lift/(m_I g_y) = 1 - <F_s,y>/(m_I g_y), lift_se its standard error s sqrt(2 tau/N) with tau the integrated autocorrelation time; spring_over_weight = -<F_s,y>/(m_I g_y) (paper's F_s, Fig. 6)\n";
     s += "# <x>_se: standard error; <x>_avg_s: averaging time [s] (derived numbers: of their least resolved input); <x>_tau_s: integrated autocorrelation time [s]; lift_t_over_tau = T/tau; <x>_resolved: T/tau >= 50 and the block-averaging cross-check agrees (docs/statistics.md)\n";
     s += "# p1_pa, t1_j: the intruder run's probe P [Pa] and T [J] over the window; p0_pa, t0_j: the reference run's at the fixed point y0 (not what dp_over_p0 divides by); SEs of dp_over_p0, dt_over_t0, eq32_33, f_bn_over_weight, neutral_rho_i_over_rho_p by the delta method (P1, T1 through their joint series); jing_se, vdv_*_se, archimedes_se by propagation from phi, i_theta, mu_bulk (the reference run's block series, bounded together as one run's) and phi_i (this run's phi_i.csv over the window, in quadrature); phi_i is the window mean where the run wrote phi_i.csv, else the final state's\n";
+    s += "# intruders: nx*nz of the case's lattice; min_gap_over_dp: their smallest surface gap over the whole run over d_p, gap_valid: it stayed >= 2; lane_k_z: the intruders' lane spring in z [N/m] (0: free in z, the paper's set-up)\n";
     s += "# dp_over_p0, dt_over_t0: intruder run minus reference run at the intruder position, over P0 and T0 of the reference run centred on bed particles (the chosen reading, docs/delta-p.md; lift_*.json p0_basis says which P0 a case used); eq32_33 = (2 - exp(-dT/T0 + dP/P0)) rho_p/rho_I\n";
     s += &format!(
         "# jing: Eq. (7) times phi; vdv_*: van der Vaart Eq. (5)-(6) with phi_I from the radical Voronoi cell, Saffman scale Sigma = {:.6} (S = Sigma rho_p g_y d_p^2)\n",
@@ -309,6 +312,42 @@ mod stats_columns {
             case_scene(&sw, &base, &cs[1]).intruder.unwrap().lattice,
             Some(IntruderLattice { nx: 2, nz: 2 })
         );
+        let _ = std::fs::remove_dir_all(dir);
+    }
+
+    /// `lane_k_z` is a case dimension too: 0 keeps the free intruder's tag and scene, k_z > 0
+    /// gets `_kz{k_z}` and the intruder's `k_z`; a negative one is refused at its index.
+    #[test]
+    fn a_sweep_runs_each_case_with_each_lane_spring() {
+        let dir = std::env::temp_dir().join(format!("granlift-sweep-lane-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join("l.ron");
+        let text = |kz: &str| {
+            format!(
+                "Sweep(name: \"l\", base: \"b.ron\", d_over_dp: [2.0], develop: 1.0, equilibrate: 0.1, measure: 5.0, reference_measure: 1.0, lattices: [IntruderLattice(nx: 1, nz: 3)], lane_k_z: [{kz}])"
+            )
+        };
+        std::fs::write(&p, text("0.0, 80.0")).unwrap();
+        let sw = load_sweep(&p).unwrap();
+        let (base, _, _) =
+            load::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/quick.ron")).unwrap();
+        let cs = cases(&sw, &base);
+        assert_eq!(cs.len(), 2);
+        assert_eq!(cs[0].tag(), "d2_r1_th25_y0.1_s1_L1x3");
+        assert_eq!(cs[1].tag(), "d2_r1_th25_y0.1_s1_L1x3_kz80");
+        let free = case_scene(&sw, &base, &cs[0]);
+        assert_eq!(free.intruder.as_ref().unwrap().k_z, None);
+        assert!(
+            !to_ron(&free).contains("k_z"),
+            "the free case's scene is unchanged"
+        );
+        assert_eq!(
+            case_scene(&sw, &base, &cs[1]).intruder.unwrap().k_z,
+            Some(80.0)
+        );
+        std::fs::write(&p, text("0.0, -5.0")).unwrap();
+        let err = load_sweep(&p).unwrap_err();
+        assert!(err.contains("lane_k_z[1]"), "{err}");
         let _ = std::fs::remove_dir_all(dir);
     }
 

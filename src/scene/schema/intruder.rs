@@ -1,6 +1,6 @@
 //! The tethered intruder: a sphere whose height is held by a virtual spring
 //! F_s = −k_s (y − y0) e_y, free in x and z and free to rotate; optionally a lattice of
-//! nx × nz such intruders at the same y0.
+//! nx × nz such intruders at the same y0, and optionally a lane spring in z.
 
 use serde::{Deserialize, Serialize};
 
@@ -30,6 +30,12 @@ pub struct Intruder {
     /// `scene/intruder_lattice.rs` and docs/statistics.md.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub lattice: Option<IntruderLattice>,
+    /// Lane spring k_z [N/m]: F_z = −k_z (z − z_0) e_z (minimum image across the periodic z
+    /// boundary) holds each intruder to the z of its insertion, its lane, so that the
+    /// intruders of a lattice cannot drift into one another; x and the rotation stay free.
+    /// `None` (the paper's set-up): free in z. Left out of the written form when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub k_z: Option<f64>,
 }
 
 /// The intruder lattice: nx intruders along x (the flow), nz along z, spaced l_x/nx and

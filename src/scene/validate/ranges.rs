@@ -226,6 +226,15 @@ pub(super) fn check_basic(scene: &Scene, c: &mut Checker) {
             MAX_STIFFNESS,
             "N/m",
         );
+        if let Some(k_z) = intr.k_z {
+            c.positive_max(
+                &["intruder", "k_z"],
+                k_z,
+                "the lane spring k_z [N/m] (leave it out for an intruder free in z)",
+                MAX_STIFFNESS,
+                "N/m",
+            );
+        }
         if !Range::closed(-MAX_LENGTH, MAX_LENGTH, "").contains(intr.y0) {
             c.err(
                 &["intruder", "y0"],
