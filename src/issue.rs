@@ -1,5 +1,5 @@
 //! A problem with a scene, as validation reports it (file, field path, message, help): the
-//! type the scene's own checks and the contact sub-models' validation (`systems::contact`)
+//! type the scene's own checks and the contact sub-models' validation (`contact`)
 //! both return, so that neither depends on the other.
 
 /// Error or warning.

@@ -71,22 +71,24 @@ fn no_import_cycle_at_any_depth() {
 }
 
 /// The layers of `docs/architecture.md` are the ones the code has: a new import that moves a
-/// top-level module to another layer fails here until the page says so.
+/// top-level module to another layer, a module added or removed, fails here until the page's
+/// list says so (the `layer N: ...` lines of the page, compared line for line).
 #[test]
 fn the_top_level_layers_are_those_the_architecture_page_states() {
     let out = cycles_at(1, true);
     let page =
         std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/architecture.md"))
             .unwrap();
-    let mut n = 0;
-    for line in out.lines() {
-        n += 1;
-        assert!(
-            page.contains(line),
-            "docs/architecture.md does not state `{line}` (module_cycles.py 1 --layers)"
-        );
-    }
-    assert!(n >= 5, "expected several layers, got:\n{out}");
+    let code: Vec<&str> = out.lines().collect();
+    let stated: Vec<&str> = page
+        .lines()
+        .filter(|l| l.starts_with("layer ") && l.contains(": "))
+        .collect();
+    assert!(code.len() >= 5, "expected several layers, got:\n{out}");
+    assert_eq!(
+        stated, code,
+        "docs/architecture.md's layers (left) differ from `module_cycles.py 1 --layers` (right)"
+    );
 }
 
 /// The checker finds a cycle when there is one (so that an empty answer above means

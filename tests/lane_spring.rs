@@ -113,3 +113,86 @@ fn a_negative_or_non_finite_lane_spring_is_an_error_at_its_field() {
     }
     assert_eq!(check(&lone(&format!(", k_z: Some({K_Z})"))).0, 0);
 }
+
+fn run_tether(name: &str, extra: &[&str]) -> (Vec<String>, Vec<String>, Vec<Vec<f64>>) {
+    let out = std::env::temp_dir().join(format!("granlift-lane-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let mut args = vec![
+        "run",
+        "scenes/tests/resume.ron",
+        "--set",
+        "time.duration=0.15",
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+        "--threads",
+        "1",
+    ];
+    args.extend(extra);
+    let o = Command::new(env!("CARGO_BIN_EXE_granlift"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args(&args)
+        .output()
+        .expect("granlift starts");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(out.join("tether.csv")).unwrap();
+    std::fs::remove_dir_all(&out).unwrap();
+    let comments: Vec<String> = text
+        .lines()
+        .filter(|l| l.starts_with('#'))
+        .map(String::from)
+        .collect();
+    let mut data = text.lines().filter(|l| !l.starts_with('#'));
+    let head: Vec<String> = data.next().unwrap().split(',').map(String::from).collect();
+    let rows = data
+        .map(|l| l.split(',').map(|x| x.parse::<f64>().unwrap()).collect())
+        .collect();
+    (comments, head, rows)
+}
+
+/// A real run of a 2 × 2 lattice on lane springs (the 1500-particle resume scene, d_I = 2
+/// d_p): tether.csv gains each intruder's lane offset and force, F_z = −k_z dz to the printed
+/// digits, and the offsets stay a small fraction of d_p (k_z dz balances the lateral contact
+/// forces, of order m_I g); without k_z the file has none of these columns.
+#[test]
+fn a_lattice_on_lane_springs_records_each_lane_offset_and_force() {
+    let lattice = "intruder.lattice=Some(IntruderLattice(nx: 2, nz: 2))";
+    let (comments, head, rows) = run_tether(
+        "lanes",
+        &["--set", lattice, "--set", "intruder.k_z=Some(80.0)"],
+    );
+    assert!(
+        comments
+            .iter()
+            .any(|c| c.contains("F_z = -k_z (z - z0)") && c.contains("k_z = 80 N/m")),
+        "{comments:?}"
+    );
+    let col = |n: &str| {
+        head.iter()
+            .position(|h| h == n)
+            .unwrap_or_else(|| panic!("no {n} in {head:?}"))
+    };
+    assert!(rows.len() > 50);
+    let d_p = 0.005;
+    for k in 1..=4 {
+        let (dz, f) = (col(&format!("dz_m_{k}")), col(&format!("lane_force_n_{k}")));
+        for r in &rows {
+            assert!(
+                (r[f] + 80.0 * r[dz]).abs() <= 1e-5 * r[f].abs().max(1e-9),
+                "F_z = -k_z dz: {r:?}"
+            );
+            assert!(
+                r[dz].abs() < 0.5 * d_p,
+                "intruder {k} left its lane: dz = {}",
+                r[dz]
+            );
+        }
+    }
+    let (_, head, _) = run_tether("free", &["--set", lattice]);
+    assert!(
+        !head
+            .iter()
+            .any(|h| h.starts_with("dz_m") || h.starts_with("lane_force")),
+        "{head:?}"
+    );
+}

@@ -5,7 +5,7 @@
 
 Every non-test `crate::a::b::...` reference in the code of a file in src/ (`use` trees expanded) (comments and doc
 links are not dependencies and are skipped) is an edge from the file's module
-to the referenced module, both cut to DEPTH path components (default 2: `systems::contact`,
+to the referenced module, both cut to DEPTH path components (default 2: `sim::schedule`,
 `app::sweep`); edges within one module or to a parent or child are ignored. Prints each
 strongly connected component of more than one module: an import cycle to break. No output:
 no cycles at that depth. With `--layers` and no cycle, it also prints the modules in layers:

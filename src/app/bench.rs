@@ -79,7 +79,7 @@ pub struct AbPrefetch {
     pub on_over_off: f64,
 }
 
-/// The parallel passes of one section (see `output::timing::Timers::thread_table`).
+/// The parallel passes of one section (see `sim::timing::Timers::thread_table`).
 #[derive(Debug, Clone, Serialize)]
 pub struct ThreadTimes {
     pub passes: u64,

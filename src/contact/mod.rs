@@ -6,7 +6,7 @@
 //! `systems::contact_pass::evaluate` runs the force loop of that law over the lists,
 //! `scene::derived` its binary collision. Nothing here depends on the scene's schema, the
 //! state or the lists (the pass, `systems::contact_pass`, does); the models' validation
-//! uses only `scene::issue` and `scene::limits`.
+//! uses only `issue` and `limits`.
 
 pub mod damping;
 pub mod damping_eq8;

@@ -29,8 +29,15 @@ pub struct DensityFit {
     pub p_value: f64,
 }
 
-/// One fit per (d_I/d_p, θ, y0) with at least two distinct density ratios, in that order.
+/// One fit per (d_I/d_p, θ, y0) with at least two distinct density ratios, in that order,
+/// over the cases of the paper's set-up (intruders free in z: cases with a lane spring are
+/// left out).
 pub fn density_fits(rs: &[&LiftResult]) -> Vec<DensityFit> {
+    let rs: Vec<&LiftResult> = rs
+        .iter()
+        .copied()
+        .filter(|r| r.lane_k_z.is_none())
+        .collect();
     let mut keys: Vec<(f64, f64, f64)> = rs
         .iter()
         .map(|r| (r.d_over_dp, r.theta_deg, r.y0_m))

@@ -3,7 +3,8 @@
 //!
 //! Centres: x_i = x0 + (i − (nx − 1)/2) l_x/nx, z_k = z0 + (k − (nz − 1)/2) l_z/nz, y = y0, for
 //! i < nx, k < nz, ordered x fastest; (x0, z0) is the scene's `x`, `z` (default the box centre),
-//! so a 1 × 1 lattice is the single intruder. The intruders are free in x and z, so they drift
+//! so a 1 × 1 lattice is the single intruder. The intruders are free in x and z (z too unless a
+//! lane spring `k_z` holds it), so they drift
 //! relative to each other: [`min_surface_gap`] is the smallest periodic surface-to-surface
 //! distance |Δx| − d_I over all pairs (minimum image), which the run records and the lift
 //! evaluation checks against 2 d_p.

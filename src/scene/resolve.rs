@@ -130,7 +130,7 @@ pub fn species_index(scene: &Scene, name: &str) -> Option<usize> {
 }
 
 /// Contact parameters for a pair with effective radius `rstar` and mass `mstar`: each slot's
-/// model mixes its own (`systems::contact::registry`).
+/// model mixes its own (`contact::registry`).
 pub fn pair_params(c: &Contact, rstar: f64, mstar: f64) -> PairParams {
     let mut p = PairParams {
         inv_4rstar: if rstar.is_finite() {

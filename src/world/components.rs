@@ -58,7 +58,7 @@ pub struct Tether {
     pub y0: f64,
     /// Lane spring constant [N/m]; 0: free in z.
     pub k_z: f64,
-    /// Lane position [m] (the z of the insertion).
+    /// Lane position [m]: the z of the intruder's site in the scene.
     pub z0: f64,
 }
 

@@ -56,7 +56,7 @@ pub struct Sweep {
     #[serde(default = "one_intruder")]
     pub lattices: Vec<IntruderLattice>,
     /// Lane springs k_z [N/m]: every case is run with each (0: free in z, the paper's
-    /// set-up; k_z > 0 holds each intruder to the z of its insertion, so that a lattice's
+    /// set-up; k_z > 0 holds each intruder to the z of its lattice site, so that a lattice's
     /// intruders cannot drift into one another; docs/statistics.md); default [0.0].
     #[serde(default = "free_in_z")]
     pub lane_k_z: Vec<f64>,

@@ -110,7 +110,7 @@ fn csv_row(r: &LiftResult) -> String {
 }
 
 /// Columns of `sweep_seeds.csv`.
-pub const SEED_COLUMNS: &str = "d_over_dp,rho_i_over_rho_p,theta_deg,y0_m,seeds,lift,lift_se,lift_chi2,lift_dof,lift_p_value,dp_over_p0,dp_over_p0_se,dp_over_p0_chi2,dp_over_p0_p_value,dt_over_t0,dt_over_t0_se,dt_over_t0_chi2,dt_over_t0_p_value,lift_avg_s_total,all_resolved";
+pub const SEED_COLUMNS: &str = "d_over_dp,rho_i_over_rho_p,theta_deg,y0_m,seeds,lift,lift_se,lift_chi2,lift_dof,lift_p_value,dp_over_p0,dp_over_p0_se,dp_over_p0_chi2,dp_over_p0_p_value,dt_over_t0,dt_over_t0_se,dt_over_t0_chi2,dt_over_t0_p_value,lift_avg_s_total,all_resolved,intruders,lane_k_z";
 
 /// The seeds of each (θ, y0, ρ_I/ρ_p, d_I/d_p) combined: weighted means, SEs and the
 /// chi-square check of their scatter ([`crate::lift::seeds::combine`]).
@@ -168,12 +168,43 @@ pub fn seed_table(rs: &[&LiftResult]) -> String {
         s += &e(dp, false);
         s += &e(dt, false);
         s += &format!(
-            ",{:.4},{}\n",
+            ",{:.4},{},{},{}\n",
             group.iter().map(|r| r.lift_avg_s).sum::<f64>(),
-            group.iter().all(|r| r.lift_resolved)
+            group.iter().all(|r| r.lift_resolved),
+            g0.lattice.map_or(1, |[nx, nz]| nx * nz),
+            g0.lane_k_z.unwrap_or(0.0)
         );
     }
     s
+}
+
+/// The results in the table's order: θ, y0, ρ_I/ρ_p, d_I/d_p, lattice size, lane spring, seed
+/// (so that the seeds of one case are adjacent, as `seed_table` needs).
+fn sorted(results: &[LiftResult]) -> Vec<&LiftResult> {
+    let mut rs: Vec<&LiftResult> = results.iter().collect();
+    rs.sort_by(|a, b| {
+        let n = |r: &LiftResult| r.lattice.map_or(1, |[nx, nz]| nx * nz);
+        (
+            a.theta_deg,
+            a.y0_m,
+            a.rho_i_over_rho_p,
+            a.d_over_dp,
+            n(a),
+            a.lane_k_z.unwrap_or(0.0),
+            a.seed,
+        )
+            .partial_cmp(&(
+                b.theta_deg,
+                b.y0_m,
+                b.rho_i_over_rho_p,
+                b.d_over_dp,
+                n(b),
+                b.lane_k_z.unwrap_or(0.0),
+                b.seed,
+            ))
+            .unwrap_or(std::cmp::Ordering::Equal)
+    });
+    rs
 }
 
 /// Write `sweep.csv` from the results (sorted by the case parameters).
@@ -204,32 +235,14 @@ pub fn write_table(
     );
     s += COLUMNS;
     s += "\n";
-    let mut rs: Vec<&LiftResult> = results.iter().collect();
-    rs.sort_by(|a, b| {
-        let n = |r: &LiftResult| r.lattice.map_or(1, |[nx, nz]| nx * nz);
-        (
-            a.theta_deg,
-            a.y0_m,
-            a.rho_i_over_rho_p,
-            a.d_over_dp,
-            n(a),
-            a.seed,
-        )
-            .partial_cmp(&(
-                b.theta_deg,
-                b.y0_m,
-                b.rho_i_over_rho_p,
-                b.d_over_dp,
-                n(b),
-                b.seed,
-            ))
-            .unwrap_or(std::cmp::Ordering::Equal)
-    });
+    let rs = sorted(results);
     for r in &rs {
         s += &csv_row(r);
         s += "\n";
     }
-    let (pts, fit) = crate::lift::experiment::fit_a_over(rs.iter().copied());
+    // the paper's set-up only: intruders free in z (a lane spring is a different experiment)
+    let (pts, fit) =
+        crate::lift::experiment::fit_a_over(rs.iter().copied().filter(|r| r.lane_k_z.is_none()));
     if let Some((a, se)) = fit {
         s += &format!(
             "# Eq. (29) York errors-in-variables fit through the origin over the {} cases: F_s = F_bn / a, a = {a:.4} +- {se:.4} (paper: 0.55 +- 0.035)\n",
@@ -249,7 +262,7 @@ pub fn write_table(
         sw.name
     );
     t += "# <x>: inverse-variance weighted mean over the seeds, <x>_se = 1/sqrt(sum 1/se_i^2); <x>_chi2 = sum ((x_i - mean)/se_i)^2 with lift_dof = seeds - 1 degrees of freedom, <x>_p_value = P(chi2_dof >= chi2) (small: the quoted SEs understate the seeds' scatter; 1 with one seed)\n";
-    t += "# lift_avg_s_total: the seeds' averaging times added [s]; all_resolved: every seed's lift average resolved (T/tau >= 50)\n";
+    t += "# lift_avg_s_total: the seeds' averaging times added [s]; all_resolved: every seed's lift average resolved (T/tau >= 50); intruders, lane_k_z: the group's lattice size and lane spring [N/m] (0: free in z)\n";
     t += &seed_table(&rs);
     write_atomic(&out.join("sweep_seeds.csv"), t.as_bytes())
 }
@@ -404,6 +417,37 @@ mod stats_columns {
         dedup.sort();
         dedup.dedup();
         assert_eq!(dedup.len(), names.len(), "column names are unique");
+    }
+
+    /// Two seeds × two lane springs: the table's order puts each case's seeds together, so
+    /// `sweep_seeds.csv` has one row per lane spring with both seeds.
+    #[test]
+    fn seeds_are_combined_per_lane_spring() {
+        let with = |seed, kz: Option<f64>| LiftResult {
+            lane_k_z: kz,
+            ..result(2.0, seed, 1.0, 0.1)
+        };
+        // in the sweep's case order: the lane spring innermost, the seed outermost
+        let rs = [
+            with(1, None),
+            with(1, Some(80.0)),
+            with(2, None),
+            with(2, Some(80.0)),
+        ];
+        let t = seed_table(&sorted(&rs));
+        let lines: Vec<&str> = t.lines().collect();
+        assert_eq!(lines.len(), 3, "{t}");
+        let head: Vec<&str> = lines[0].split(',').collect();
+        let col = |line: &str, n: &str| {
+            line.split(',')
+                .nth(head.iter().position(|h| *h == n).unwrap())
+                .unwrap()
+                .to_string()
+        };
+        assert_eq!(col(lines[1], "seeds"), "2");
+        assert_eq!(col(lines[2], "seeds"), "2");
+        assert_eq!(col(lines[1], "lane_k_z"), "0");
+        assert_eq!(col(lines[2], "lane_k_z"), "80");
     }
 
     #[test]

@@ -1,6 +1,6 @@
 //! The contact law, one sub-model per slot as in LAMMPS' `pair_style granular`: the elastic
 //! normal force, its damping, the tangential (friction) model and the optional rolling
-//! resistance. The models of each slot are listed in `systems::contact::registry`, each
+//! resistance. The models of each slot are listed in `contact::registry`, each
 //! defined in its own file beside its kernel.
 
 pub use crate::contact::registry::{DampingModel, NormalModel, RollingModel, TangentialModel};

@@ -1,11 +1,11 @@
 //! The tethered intruder: a sphere whose height is held by a virtual spring
-//! F_s = −k_s (y − y0) e_y, free in x and z and free to rotate; optionally a lattice of
-//! nx × nz such intruders at the same y0, and optionally a lane spring in z.
+//! F_s = −k_s (y − y0) e_y, free in x and z (z too unless a lane spring holds it) and free
+//! to rotate; optionally a lattice of nx × nz such intruders at the same y0.
 
 use serde::{Deserialize, Serialize};
 
 /// The intruder: a sphere whose height is held by a virtual spring F_s = −k_s (y − y0) e_y,
-/// free in x and z and free to rotate.
+/// free in x and z (unless `k_z`) and free to rotate.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Intruder {
@@ -31,7 +31,9 @@ pub struct Intruder {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub lattice: Option<IntruderLattice>,
     /// Lane spring k_z [N/m]: F_z = −k_z (z − z_0) e_z (minimum image across the periodic z
-    /// boundary) holds each intruder to the z of its insertion, its lane, so that the
+    /// boundary) holds each intruder to its lane z_0, the z of its site in this scene (its
+    /// lattice site, or `z`; where a warm start inserts it; a run continued from a state that
+    /// already holds the intruder is pulled back to that site), so that the
     /// intruders of a lattice cannot drift into one another; x and the rotation stay free.
     /// `None` (the paper's set-up): free in z. Left out of the written form when absent.
     #[serde(default, skip_serializing_if = "Option::is_none")]

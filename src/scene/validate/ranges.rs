@@ -84,7 +84,7 @@ pub(super) fn check_basic(scene: &Scene, c: &mut Checker) {
     }
     if let Some(r) = &scene.contact.rolling {
         // the model's own checks (`contact/rolling_*.rs`), then the combinations the
-        // engine compiles rolling resistance for (`systems::contact::with_law!`)
+        // engine compiles rolling resistance for (`contact::with_law!`)
         r.validate(&mut crate::contact::field_checks::SlotIssues::new(
             &mut c.issues,
             "rolling",

@@ -4,7 +4,7 @@
 //! glued spheres and walls (`glued_and_walls.rs`), the pass's inputs and workspace
 //! (`pass_data.rs`, `work.rs`), the fused end of step (`fused_end.rs`) and the kernel
 //! timer of `bench --kernel` (`bench_timer.rs`). The law itself (kernels, parameters,
-//! sub-models) is `systems::contact`.
+//! sub-models) is `contact`.
 
 mod batch;
 mod batch_assembly;

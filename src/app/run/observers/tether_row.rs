@@ -3,6 +3,8 @@
 //! computed at. A lattice of N intruders: the per-sample means over the N under the single
 //! intruder's names (what the lift evaluation and the adaptive stop read), the smallest
 //! surface gap (periodic minimum image), then every intruder's height and spring force.
+//! With a lane spring (`intruder.k_z`), each intruder's lane offset z − z0 (minimum image)
+//! and lane force F_z = −k_z (z − z0) follow; without one the file is as before.
 
 use super::RunObserver;
 use crate::app::run::streams::header_comments;
@@ -41,7 +43,7 @@ impl RunObserver for TetherRow {
     }
 
     fn run(r: &mut Runner) -> Result<(), RunError> {
-        let row = if r.sim.tethers.len() == 1 {
+        let mut row = if r.sim.tethers.len() == 1 {
             // the height the spring force was computed at (x may already be drifted)
             vec![
                 format!("{:.10e}", r.sim.time()),
@@ -51,6 +53,7 @@ impl RunObserver for TetherRow {
         } else {
             lattice_tether_row(&r.sim)
         };
+        row.extend(lane_values(&r.sim));
         match r.streams.get(super::Observer::TetherRow) {
             Some(t) => t.row(&row).map_err(io("writing tether.csv")),
             None => Ok(()),
@@ -66,6 +69,9 @@ fn create(scene: &Scene, sim: &Sim, opts: &RunOptions) -> Result<Option<CsvStrea
                 &opts.out.join("tether.csv"),
                 &lattice_tether_header(scene, sim),
                 &lattice_tether_columns(sim.tethers.len())
+                    .into_iter()
+                    .chain(lane_columns(sim))
+                    .collect::<Vec<_>>()
                     .iter()
                     .map(String::as_str)
                     .collect::<Vec<_>>(),
@@ -73,23 +79,21 @@ fn create(scene: &Scene, sim: &Sim, opts: &RunOptions) -> Result<Option<CsvStrea
             .map_err(io("creating tether.csv"))?,
         )
     } else if let Some(t) = sim.tethers.first() {
+        let spring = format!("F_s = -k_s (y - y0), k_s = {} N/m, y0 = {} m", t.k_s, t.y0);
+        let lane = lane_meaning(sim);
+        let mut meaning: Vec<(&str, &str)> = vec![
+            ("spring", &spring),
+            ("y_m", "intruder height [m]"),
+            ("spring_force_n", "F_s,y [N]"),
+        ];
+        meaning.extend(lane.as_deref().map(|m| ("lane", m)));
+        let mut columns = vec!["t_s".to_string(), "y_m".into(), "spring_force_n".into()];
+        columns.extend(lane_columns(sim));
         Some(
             CsvStream::create(
                 &opts.out.join("tether.csv"),
-                &header_comments(
-                    scene,
-                    sim,
-                    "tether",
-                    &[
-                        (
-                            "spring",
-                            &format!("F_s = -k_s (y - y0), k_s = {} N/m, y0 = {} m", t.k_s, t.y0),
-                        ),
-                        ("y_m", "intruder height [m]"),
-                        ("spring_force_n", "F_s,y [N]"),
-                    ],
-                ),
-                &["t_s", "y_m", "spring_force_n"],
+                &header_comments(scene, sim, "tether", &meaning),
+                &columns.iter().map(String::as_str).collect::<Vec<_>>(),
             )
             .map_err(io("creating tether.csv"))?,
         )
@@ -125,34 +129,81 @@ fn lattice_tether_columns(n: usize) -> Vec<String> {
     c
 }
 
+/// Whether the intruders are held to their lanes in z.
+fn has_lanes(sim: &Sim) -> bool {
+    sim.tethers.first().is_some_and(|t| t.k_z > 0.0)
+}
+
+/// The lane columns: `dz_m`, `lane_force_n` for one intruder, `dz_m_k`, `lane_force_n_k` for
+/// a lattice; none without a lane spring.
+fn lane_columns(sim: &Sim) -> Vec<String> {
+    let n = sim.tethers.len();
+    match (has_lanes(sim), n) {
+        (false, _) => vec![],
+        (true, 1) => vec!["dz_m".into(), "lane_force_n".into()],
+        (true, _) => (1..=n)
+            .map(|k| format!("dz_m_{k}"))
+            .chain((1..=n).map(|k| format!("lane_force_n_{k}")))
+            .collect(),
+    }
+}
+
+/// The header's line for the lane columns; `None` without a lane spring (the header is then
+/// as before lane springs existed).
+fn lane_meaning(sim: &Sim) -> Option<String> {
+    match sim.tethers.first() {
+        Some(t) if t.k_z > 0.0 => Some(format!(
+            "F_z = -k_z (z - z0) on each intruder, k_z = {} N/m, z0 its site in the scene; dz_m: z - z0 (periodic minimum image) [m], lane_force_n: F_z [N], at the row's step",
+            t.k_z
+        )),
+        _ => None,
+    }
+}
+
+/// The lane offsets and forces of the intruders at this step (see [`lane_columns`]).
+fn lane_values(sim: &Sim) -> Vec<String> {
+    if !has_lanes(sim) {
+        return vec![];
+    }
+    let z: Vec<(f64, f64)> = sim
+        .tethers
+        .iter()
+        .map(|t| {
+            let s = sim.state.slot_of_id[t.id as usize] as usize;
+            let f = t.lane_force(sim.state.kin[s].x.z);
+            (-f / t.k_z, f)
+        })
+        .collect();
+    z.iter()
+        .map(|&(dz, _)| format!("{dz:e}"))
+        .chain(z.iter().map(|&(_, f)| format!("{f:e}")))
+        .collect()
+}
+
 fn lattice_tether_header(scene: &Scene, sim: &Sim) -> Vec<String> {
     let t = sim.tethers[0];
     let n = sim.tethers.len();
-    header_comments(
-        scene,
-        sim,
-        "tether",
-        &[
-            (
-                "spring",
-                &format!(
-                    "F_s = -k_s (y - y0) on each of {n} intruders (lattice), k_s = {} N/m, y0 = {} m",
-                    t.k_s, t.y0
-                ),
-            ),
-            ("y_m", "mean height of the intruders [m]"),
-            (
-                "spring_force_n",
-                "mean F_s,y over the intruders [N] (the series the lift and its SE come from)",
-            ),
-            (
-                "min_gap_m",
-                "smallest surface-to-surface distance between two intruders, periodic minimum image [m]",
-            ),
-            ("y_m_k", "height of intruder k (ids in order) [m]"),
-            ("spring_force_n_k", "F_s,y on intruder k [N]"),
-        ],
-    )
+    let spring = format!(
+        "F_s = -k_s (y - y0) on each of {n} intruders (lattice), k_s = {} N/m, y0 = {} m",
+        t.k_s, t.y0
+    );
+    let lane = lane_meaning(sim);
+    let mut meaning: Vec<(&str, &str)> = vec![
+        ("spring", &spring),
+        ("y_m", "mean height of the intruders [m]"),
+        (
+            "spring_force_n",
+            "mean F_s,y over the intruders [N] (the series the lift and its SE come from)",
+        ),
+        (
+            "min_gap_m",
+            "smallest surface-to-surface distance between two intruders, periodic minimum image [m]",
+        ),
+        ("y_m_k", "height of intruder k (ids in order) [m]"),
+        ("spring_force_n_k", "F_s,y on intruder k [N]"),
+    ];
+    meaning.extend(lane.as_deref().map(|m| ("lane", m)));
+    header_comments(scene, sim, "tether", &meaning)
 }
 
 /// One row of a lattice's tether.csv (see [`lattice_tether_columns`]).
