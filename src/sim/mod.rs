@@ -47,13 +47,19 @@ pub struct Sim {
 impl Sim {
     /// Build a fresh simulation from a validated scene and compute the initial forces.
     pub fn new(scene: Scene) -> Result<Sim, BuildError> {
-        let model = resolve(&scene);
-        let world = build_world(&scene, &model)?;
-        let mut sim = Sim::from_world(scene, model, world);
+        let mut sim = Sim::built(scene)?;
         sim.lists.rebuild(&mut sim.state, &sim.model);
         schedule::prime(&mut sim);
         sim.timers.reset();
         Ok(sim)
+    }
+
+    /// The scene resolved and built into its World and state (no forces computed yet, no
+    /// list built): the start shared by a fresh run, a resume and a warm start.
+    fn built(scene: Scene) -> Result<Sim, BuildError> {
+        let model = resolve(&scene);
+        let world = build_world(&scene, &model)?;
+        Ok(Sim::from_world(scene, model, world))
     }
 
     /// A simulation over an existing World (no forces computed yet, no list built).
@@ -99,9 +105,7 @@ impl Sim {
         scene: Scene,
         ck: &crate::sim::checkpoint::Checkpoint,
     ) -> Result<Sim, BuildError> {
-        let model = resolve(&scene);
-        let world = build_world(&scene, &model)?;
-        let mut sim = Sim::from_world(scene, model, world);
+        let mut sim = Sim::built(scene)?;
         if ck.state.n() != sim.state.n() || ck.state.glued.len() != sim.state.glued.len() {
             return Err(BuildError(format!(
                 "the checkpoint holds {} mobile and {} glued particles, the scene builds {} and {}",
@@ -153,9 +157,7 @@ impl Sim {
         scene: Scene,
         ck: &crate::sim::checkpoint::Checkpoint,
     ) -> Result<Sim, BuildError> {
-        let model = resolve(&scene);
-        let world = build_world(&scene, &model)?;
-        let mut sim = Sim::from_world(scene, model, world);
+        let mut sim = Sim::built(scene)?;
         let fresh_glued = sim.state.glued.id.clone();
         // the scene's intruders that the state to start from lacks (all or none)
         let missing: Vec<TetherSpec> = sim

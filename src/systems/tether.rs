@@ -21,11 +21,16 @@ pub struct TetherSpec {
 }
 
 impl TetherSpec {
-    /// The lane spring's force F_z [N] on the tethered particle at z [m].
+    /// The lane offset z − z0 [m] of the tethered particle at z [m], as its minimum image
+    /// (|z − z0| ≤ l_z/2).
+    pub fn lane_offset(&self, z: f64) -> f64 {
+        let dz = z - self.z0;
+        dz - self.lz * (dz / self.lz).round()
+    }
+
+    /// The lane spring's force F_z = −k_z (z − z0) [N] on the tethered particle at z [m].
     pub fn lane_force(&self, z: f64) -> f64 {
-        let mut dz = z - self.z0;
-        dz -= self.lz * (dz / self.lz).round();
-        -self.k_z * dz
+        -self.k_z * self.lane_offset(z)
     }
 }
 

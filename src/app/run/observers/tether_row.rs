@@ -170,8 +170,8 @@ fn lane_values(sim: &Sim) -> Vec<String> {
         .iter()
         .map(|t| {
             let s = sim.state.slot_of_id[t.id as usize] as usize;
-            let f = t.lane_force(sim.state.kin[s].x.z);
-            (-f / t.k_z, f)
+            let z = sim.state.kin[s].x.z;
+            (t.lane_offset(z), t.lane_force(z))
         })
         .collect();
     z.iter()
