@@ -1,5 +1,6 @@
 //! Sweeps: an interrupted and resumed sweep gives the same sweep.csv as an uninterrupted one;
-//! a snapshot of the quick sweep's table.
+//! a folder holding another scene's run is an error, not reused; a snapshot of the quick
+//! sweep's table.
 
 use std::os::unix::process::CommandExt;
 use std::path::{Path, PathBuf};
@@ -167,6 +168,57 @@ fn an_interrupted_sweep_resumes_to_the_same_table() {
     assert!(
         !case.join("summary.json").exists(),
         "nothing was run (a rerun would have written its summary)"
+    );
+    // the same folder under a sweep that changed what its reference run computes (a third size
+    // adds that size's probe channel to it): an error naming the folder, nothing reused, run
+    // or overwritten
+    let reference = std::fs::read_dir(a.join("out"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .find(|p| p.file_name().unwrap().to_string_lossy().starts_with("ref_"))
+        .unwrap();
+    let files = |d: &Path| {
+        ["input.ron", "summary.json", "done.json", "scene.ron"]
+            .map(|f| std::fs::read(d.join(f)).unwrap_or_default())
+    };
+    let before = files(&reference);
+    let o = Command::new(bin())
+        .current_dir(root())
+        .args([
+            "sweep",
+            "scenes/tests/sweep_tiny.ron",
+            "--set",
+            "sweep.d_over_dp=[1.0, 2.0, 3.0]",
+            "--jobs",
+            "1",
+            "--threads",
+            "1",
+            "--quiet",
+        ])
+        .arg("--out")
+        .arg(a.join("out"))
+        .arg("--cache")
+        .arg(a.join("cache"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success(), "{err}");
+    assert!(
+        err.contains("holds a finished run of a different scene")
+            && err.contains(&*reference.file_name().unwrap().to_string_lossy()),
+        "{err}"
+    );
+    assert!(
+        before == files(&reference),
+        "the reference folder is untouched"
+    );
+    assert!(
+        !std::fs::read_dir(a.join("out")).unwrap().any(|e| e
+            .unwrap()
+            .file_name()
+            .to_string_lossy()
+            .starts_with("case_d3")),
+        "no case of the new size was started"
     );
     for d in [a, b] {
         let _ = std::fs::remove_dir_all(d);

@@ -21,8 +21,11 @@ pub fn task_particle_steps(plan: &Plan, t: &Task) -> f64 {
 /// Fraction of a task that is done: 1 when finished, the summary's steps over the task's
 /// steps when a run was interrupted, 0 when nothing ran.
 fn done_fraction(plan: &Plan, t: &Task) -> f64 {
-    if finished(&t.dir, &t.scene).unwrap_or(false) {
-        return 1.0;
+    match finished(&t.dir, &t.scene) {
+        Ok(true) => return 1.0,
+        // another scene's run, or a malformed summary: nothing of this task is done
+        Err(_) => return 0.0,
+        Ok(false) => {}
     }
     let Some(v) = std::fs::read_to_string(t.dir.join("summary.json"))
         .ok()
@@ -58,7 +61,9 @@ pub fn plan_text(plan: &Plan) -> String {
             let f = done_fraction(plan, t);
             all += ps;
             left += ps * (1.0 - f);
-            let state = if f >= 1.0 {
+            let state = if let Err(e) = finished(&t.dir, &t.scene) {
+                format!("cannot run here: {e}")
+            } else if f >= 1.0 {
                 "done".to_string()
             } else if f > 0.0 {
                 format!("{:.0} % done", 100.0 * f)

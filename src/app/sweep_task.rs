@@ -136,12 +136,13 @@ pub fn run_task(t: &Task, threads: usize, quiet: bool) -> Result<Outcome, String
         lock.lock()
             .map_err(|e| format!("cannot lock {}: {e}", lock_path.display()))?;
     }
-    let input = t.dir.join("input.ron");
-    write_atomic(&input, to_ron(&t.scene).as_bytes()).map_err(|e| e.to_string())?;
+    // before writing input.ron: a folder holding another scene's run keeps its files
     if finished(&t.dir, &t.scene)? {
         write_marker(t)?;
         return Ok(Outcome::Done);
     }
+    let input = t.dir.join("input.ron");
+    write_atomic(&input, to_ron(&t.scene).as_bytes()).map_err(|e| e.to_string())?;
     // the scene as `granlift run input.ron` reads it (validated, with its warnings)
     let (scene, _, _) =
         crate::scene::load(&input).map_err(|e| format!("{:?}", miette::Report::new(e)))?;

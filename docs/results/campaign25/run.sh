@@ -10,6 +10,7 @@
 #   sh docs/results/campaign25/run.sh BIN WORK              # the four sweeps, two lanes
 #   sh docs/results/campaign25/run.sh BIN WORK SWEEP...     # these sweeps, one lane of 2 threads
 #   THREADS=1 sh docs/results/campaign25/run.sh BIN WORK SWEEP...   # ... of 1 thread
+#   JOBS=2 THREADS=1 sh docs/results/campaign25/run.sh BIN WORK SWEEP... # two cases at once
 #
 # (e.g. `... BIN WORK lattice_d4 lattice_d2`, the lattice independence check.)
 # BIN: a granlift binary built from one named commit (recorded in every summary.json under
@@ -18,7 +19,9 @@ set -eu
 BIN=${1:?usage: run.sh BIN WORK [SWEEP...]}
 WORK=${2:?usage: run.sh BIN WORK [SWEEP...]}
 shift 2
-THREADS=1
+# THREADS and JOBS from the environment (threads per case, cases at once); the two-lane default
+# below runs one single-thread case per lane
+JOBS=${JOBS:-1}
 HERE=$(cd "$(dirname "$0")" && pwd)
 REPO=$(cd "$HERE/../../.." && pwd)
 mkdir -p "$WORK"
@@ -49,7 +52,7 @@ lane() {
         echo "$(date -u +%FT%TZ) start $s"
         rc=0
         nice -n 19 "$BIN" sweep "$REPO/scenes/sweeps/campaign25/$s.ron" --out "$WORK/$s" \
-            --cache "$WORK/cache" --jobs 1 --threads "$THREADS" --quiet || rc=$?
+            --cache "$WORK/cache" --jobs "$JOBS" --threads "$THREADS" --quiet || rc=$?
         collect "$s"
         if [ "$rc" -ne 0 ]; then
             echo "$(date -u +%FT%TZ) stopped $s (exit $rc)"
@@ -64,6 +67,7 @@ if [ "$#" -gt 0 ]; then
     lane "$@" >> "$WORK/lane_$1.log" 2>&1
     exit
 fi
+THREADS=${THREADS:-1}
 lane fig7_large fig7_small > "$WORK/lane1.log" 2>&1 &
 lane fig12 fig8 > "$WORK/lane2.log" 2>&1 &
 wait

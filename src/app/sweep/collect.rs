@@ -29,7 +29,7 @@ pub fn collect(
             }
             Err(e) => {
                 missing.push(format!(
-                    "{} {} (unreadable summary)",
+                    "{} {} (unreadable summary, or another scene's run)",
                     t.id(),
                     t.dir.display()
                 ));

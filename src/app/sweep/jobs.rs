@@ -13,11 +13,12 @@ use std::process::Command;
 pub(super) fn prepare(t: &Task) -> Result<Option<&Task>, String> {
     std::fs::create_dir_all(&t.dir)
         .map_err(|e| format!("cannot create {}: {e}", t.dir.display()))?;
-    write_atomic(&t.dir.join("input.ron"), to_ron(&t.scene).as_bytes())
-        .map_err(|e| e.to_string())?;
+    // before writing input.ron: a folder holding another scene's run keeps its files
     if finished(&t.dir, &t.scene)? {
         return Ok(None);
     }
+    write_atomic(&t.dir.join("input.ron"), to_ron(&t.scene).as_bytes())
+        .map_err(|e| e.to_string())?;
     Ok(Some(t))
 }
 

@@ -19,8 +19,14 @@ fn hash_of(scene: &Scene) -> String {
 }
 
 /// Whether a run folder holds a finished run of `scene` (its `summary.json` records all
-/// steps). No summary: not finished; a malformed one is an error (file, line, column), not
-/// a reason to run the case again.
+/// steps, or the adaptive stop ended it). No summary: not finished; a malformed one is an
+/// error (file, line, column), not a reason to run the case again.
+///
+/// A finished run of *another* scene is an error too: the folder's done marker records the
+/// scene's hash, which must be this scene's. Taking it as finished would pair this sweep's parameters with another run's
+/// numbers (a reference run made before the sweep gained a size lacks that size's probe
+/// channel); running over it would destroy finished work. The hash blanks the duration
+/// ([`crate::sim::checkpoint::scene_hash`]), so a run extended in time is the same scene.
 pub fn finished(dir: &Path, scene: &Scene) -> Result<bool, String> {
     let path = dir.join("summary.json");
     let Some(v) = crate::output::reader::read_json_if_present::<serde_json::Value>(&path)? else {
@@ -36,7 +42,34 @@ pub fn finished(dir: &Path, scene: &Scene) -> Result<bool, String> {
     // a run its adaptive stop ended before the cap is complete too
     let stopped = scene.time.until_se.is_some()
         && v[crate::app::run::UNTIL_SE_STOP]["step"].as_u64() == Some(done);
-    Ok(done == steps || stopped)
+    if !(done == steps || stopped) {
+        return Ok(false);
+    }
+    let want = crate::sim::checkpoint::scene_hash(scene);
+    if let Some((found, from)) = recorded_hash(dir)
+        && found != want
+    {
+        return Err(format!(
+            "{} holds a finished run of a different scene (the scene hash in its {from} is \
+             {}…, this task's is {}…): the sweep file, an override or the granlift version \
+             changed what this run computes. It is not reused and not overwritten: give the \
+             sweep another --out, or move that folder away to run it afresh",
+            dir.display(),
+            &found[..found.len().min(16)],
+            &want[..16]
+        ));
+    }
+    Ok(true)
+}
+
+/// The scene hash a run folder's done marker records (`sweep_task` writes it from the very
+/// scene the task ran); `None` without a marker (a folder from before the markers, or a run
+/// made by hand, such as a developed flow continued with `granlift run --from`: its
+/// `scene.ron` is the resolved scene of that run, not the task's, so it cannot decide).
+fn recorded_hash(dir: &Path) -> Option<(String, &'static str)> {
+    let text = std::fs::read_to_string(dir.join("done.json")).ok()?;
+    let v = serde_json::from_str::<serde_json::Value>(&text).ok()?;
+    Some((v["scene_hash"].as_str()?.to_string(), "done.json"))
 }
 
 /// What a task of a sweep computes.
@@ -289,6 +322,49 @@ mod tests {
         std::fs::write(&p, "{\"step\": 5}").unwrap();
         let e = finished(&d, &s).unwrap_err();
         assert!(e.contains("no field `steps`"), "{e}");
+        let _ = std::fs::remove_dir_all(&d);
+    }
+
+    /// A finished run is this scene's only if the scene hash its done marker records is this
+    /// scene's: another scene's run is an error naming the folder and the marker; without a
+    /// marker the steps decide.
+    #[test]
+    fn a_finished_run_of_another_scene_is_an_error() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let s = match load::load(&root.join("scenes/quick.ron")) {
+            Ok((s, _, _)) => s,
+            Err(e) => panic!("{}", e.message),
+        };
+        let mut other = s.clone();
+        other.seed += 1;
+        let d = std::env::temp_dir().join(format!("granlift-other-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).unwrap();
+        let steps = (s.time.duration / s.time.dt).round() as u64;
+        std::fs::write(d.join("summary.json"), format!("{{\"steps\": {steps}}}")).unwrap();
+        let hash = crate::sim::checkpoint::scene_hash;
+        // no marker: the steps decide (a folder from before the markers; a scene.ron there is
+        // not read)
+        std::fs::write(d.join("scene.ron"), crate::scene::to_ron(&other)).unwrap();
+        assert_eq!(finished(&d, &s), Ok(true));
+        let marker = |h: &str| format!("{{\"scene_hash\": \"{h}\", \"steps\": {steps}}}");
+        std::fs::write(d.join("done.json"), marker(&hash(&s))).unwrap();
+        assert_eq!(finished(&d, &s), Ok(true));
+        // the hash blanks the duration: an extended run is the same scene
+        let mut longer = s.clone();
+        longer.time.duration *= 2.0;
+        assert_eq!(hash(&longer), hash(&s));
+        std::fs::write(d.join("done.json"), marker(&hash(&other))).unwrap();
+        let e = finished(&d, &s).unwrap_err();
+        assert!(
+            e.contains("different scene")
+                && e.contains("done.json")
+                && e.contains(&d.display().to_string()),
+            "{e}"
+        );
+        // an unfinished run is not finished, whatever it records
+        std::fs::write(d.join("summary.json"), "{\"steps\": 5}").unwrap();
+        assert_eq!(finished(&d, &s), Ok(false));
         let _ = std::fs::remove_dir_all(&d);
     }
 }
