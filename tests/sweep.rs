@@ -114,16 +114,12 @@ fn an_interrupted_sweep_resumes_to_the_same_table() {
     // `--collect` rebuilds the table from the finished cases and runs nothing; with one
     // case's summary gone that case is listed in missing.txt instead
     std::fs::remove_file(a.join("out/sweep.csv")).unwrap();
-    let collect = |dir: &Path| {
+    // `granlift sweep sweep_tiny.ron ARGS --out DIR/out --cache DIR/cache`
+    let tiny = |dir: &Path, args: &[&str]| {
         Command::new(bin())
             .current_dir(root())
-            .args([
-                "sweep",
-                "scenes/tests/sweep_tiny.ron",
-                "--collect",
-                "--threads",
-                "1",
-            ])
+            .args(["sweep", "scenes/tests/sweep_tiny.ron"])
+            .args(args)
             .arg("--out")
             .arg(dir.join("out"))
             .arg("--cache")
@@ -131,6 +127,7 @@ fn an_interrupted_sweep_resumes_to_the_same_table() {
             .output()
             .unwrap()
     };
+    let collect = |dir: &Path| tiny(dir, &["--collect", "--threads", "1"]);
     let o = collect(&a);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let data = |t: &str| -> Vec<String> {
@@ -182,11 +179,9 @@ fn an_interrupted_sweep_resumes_to_the_same_table() {
             .map(|f| std::fs::read(d.join(f)).unwrap_or_default())
     };
     let before = files(&reference);
-    let o = Command::new(bin())
-        .current_dir(root())
-        .args([
-            "sweep",
-            "scenes/tests/sweep_tiny.ron",
+    let o = tiny(
+        &a,
+        &[
             "--set",
             "sweep.d_over_dp=[1.0, 2.0, 3.0]",
             "--jobs",
@@ -194,13 +189,8 @@ fn an_interrupted_sweep_resumes_to_the_same_table() {
             "--threads",
             "1",
             "--quiet",
-        ])
-        .arg("--out")
-        .arg(a.join("out"))
-        .arg("--cache")
-        .arg(a.join("cache"))
-        .output()
-        .unwrap();
+        ],
+    );
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(!o.status.success(), "{err}");
     assert!(

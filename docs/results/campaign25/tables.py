@@ -91,13 +91,15 @@ def chosen_table(name, folder):
     for fn in sorted(os.listdir(folder)):
         if fn.startswith("lift_") and fn.endswith(".json"):
             with open(os.path.join(folder, fn)) as f:
-                rows.append(json.load(f))
+                r = json.load(f)
+            r["_case"] = fn[len("lift_"):-len(".json")]
+            rows.append(r)
     if not rows:
         return
-    rows.sort(key=lambda r: (r.get("y0_m", 0), r.get("rho_i_over_rho_p", 0), r.get("d_over_dp", 0)))
+    rows.sort(key=lambda r: (r.get("y0_m", 0), r.get("rho_i_over_rho_p", 0), r.get("d_over_dp", 0), r["_case"]))
     print(f"### {name}: ΔP/P0 and ΔT/T0 under the chosen reading\n")
-    print("| d_I/d_p | ρ_I/ρ_p | y0 [m] | ΔP/P0 ± SE | ΔT/T0 ± SE | P0 centred [Pa] | P0 fixed point [Pa] | P0 hydrostatic [Pa] | P1 [Pa] |")
-    print("|---|---|---|---|---|---|---|---|---|")
+    print("| case | d_I/d_p | ρ_I/ρ_p | y0 [m] | ΔP/P0 ± SE | ΔT/T0 ± SE | P0 centred [Pa] | P0 fixed point [Pa] | P0 hydrostatic [Pa] | P1 [Pa] |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         d = r.get("delta_p") or {}
         e = lambda k: d.get(k) or {}
@@ -108,7 +110,7 @@ def chosen_table(name, folder):
         p0c = eq10.get("p0_centred_pa") or {}
         hyd = r.get("p0_hydrostatic_pa")
         print("| " + " | ".join([
-            f"{r['d_over_dp']:.1f}", f"{r['rho_i_over_rho_p']:.3f}", f"{r['y0_m']:.3f}",
+            r["_case"], f"{r['d_over_dp']:.1f}", f"{r['rho_i_over_rho_p']:.3f}", f"{r['y0_m']:.3f}",
             v(e("dp_over_p0")), v(e("dt_over_t0")),
             "" if p0c.get("value") is None else f"{p0c['value']:.0f} ± {p0c['se']:.0f}",
             "" if e("p0_point_pa").get("value") is None else f"{e('p0_point_pa')['value']:.0f} ± {e('p0_point_pa')['se']:.0f}",
