@@ -8,6 +8,7 @@ pub mod experiment;
 pub mod intruder_cell;
 pub mod models;
 pub mod propagate;
+pub mod seed_points;
 pub mod seeds;
 pub mod voronoi;
 pub mod window;

@@ -1,7 +1,8 @@
 //! The figures of a sweep folder from its cases' results: Fig. 6 (F_s against F_bn), Fig. 7
 //! (lift against size, with Eq. 32 from the measured ΔT/T0 and ΔP/P0, Jing, van der Vaart and
 //! the limits), Fig. 8 (against height), Fig. 9 (ΔP/P0, ΔT/T0), Fig. 12 (against density
-//! ratio), Fig. 13 (neutral buoyancy). Every DEM point carries its SE.
+//! ratio), Fig. 13 (neutral buoyancy). Every DEM point carries its SE; the seeds of a case are
+//! one point, their weighted mean ([`crate::lift::seed_points`]).
 
 use super::*;
 use crate::lift::experiment::LiftResult;
@@ -13,6 +14,14 @@ pub fn plot_sweep(out: &Path, rs: &[LiftResult]) -> Result<Vec<String>, String> 
     if rs.is_empty() {
         return Ok(files);
     }
+    // several seeds per case: one point each, their weighted mean (sweep_seeds.csv)
+    let (merged, seeds) = crate::lift::seed_points::merge_seeds(rs);
+    let rs = &merged[..];
+    let dem = if seeds > 1 {
+        "DEM (tether), mean of the seeds, ± SE"
+    } else {
+        "DEM (tether), ± SE"
+    };
     let phi = rs.iter().filter_map(|r| r.phi).next().unwrap_or(0.55);
     let unit: Vec<&LiftResult> = rs
         .iter()
@@ -24,7 +33,7 @@ pub fn plot_sweep(out: &Path, rs: &[LiftResult]) -> Result<Vec<String>, String> 
         let (lo, hi) = span(&ds);
         let mut series = vec![
             Series::Points {
-                label: "DEM (tether), ± SE".into(),
+                label: dem.into(),
                 xy: unit
                     .iter()
                     .map(|r| (r.d_over_dp, r.lift, r.lift_se))
