@@ -36,8 +36,8 @@ def stats(p, bin_pa):
         k = math.floor(v / bin_pa)
         counts[k] = counts.get(k, 0) + 1
     top = max(counts.values())
-    # the lowest of equally full bins, as the probe's histogram reports it
-    modal = (min(k for k, c in counts.items() if c == top) + 0.5) * bin_pa
+    # the highest of equally full bins, as the probe's histogram reports it (max_by_key)
+    modal = (max(k for k, c in counts.items() if c == top) + 0.5) * bin_pa
     return mean, modal, median, g1
 
 

@@ -7,7 +7,8 @@
 //! and F_bn, each only where every seed has it with an SE (else `None`: a mean without an
 //! honest SE is not drawn); the models without an SE (Jing, van der Vaart, Archimedes, φ) as
 //! the plain mean of the seeds; the averaging times added. Everything else is the first
-//! seed's. A group of one seed is returned unchanged.
+//! seed's. A group of one seed is returned unchanged, and so are the seeds of a group in which
+//! one lacks a positive, finite lift SE (no honest weighted mean exists).
 
 use super::experiment::LiftResult;
 use super::seeds::combine;
@@ -39,21 +40,28 @@ pub fn merge_seeds(rs: &[LiftResult]) -> (Vec<LiftResult>, usize) {
         }
     }
     let most = groups.iter().map(Vec::len).max().unwrap_or(0);
-    (groups.iter().map(|g| merge(g)).collect(), most)
+    let mut out = vec![];
+    for g in &groups {
+        match merge(g) {
+            Some(m) => out.push(m),
+            // a seed without a usable lift SE: the seeds stay separate points
+            None => out.extend(g.iter().map(|r| (*r).clone())),
+        }
+    }
+    (out, most)
 }
 
-fn merge(g: &[&LiftResult]) -> LiftResult {
+/// The merged point; `None` when a seed's lift has no positive, finite SE.
+fn merge(g: &[&LiftResult]) -> Option<LiftResult> {
     let mut m = g[0].clone();
     if g.len() == 1 {
-        return m;
+        return Some(m);
     }
     let n = g.len() as f64;
-    let lift = combine(&g.iter().map(|r| (r.lift, r.lift_se)).collect::<Vec<_>>());
-    if let Some(c) = lift {
-        m.lift = c.mean;
-        m.lift_se = c.se;
-        m.spring_over_weight = c.mean - 1.0;
-    }
+    let c = combine(&g.iter().map(|r| (r.lift, r.lift_se)).collect::<Vec<_>>())?;
+    m.lift = c.mean;
+    m.lift_se = c.se;
+    m.spring_over_weight = c.mean - 1.0;
     m.lift_avg_s = g.iter().map(|r| r.lift_avg_s).sum();
     m.lift_resolved = g.iter().all(|r| r.lift_resolved);
     m.seed = 0;
@@ -93,7 +101,7 @@ fn merge(g: &[&LiftResult]) -> LiftResult {
     m.vdv_b93 = mean(&|r| r.vdv_b93);
     m.archimedes = mean(&|r| r.archimedes);
     m.phi = mean(&|r| r.phi);
-    m
+    Some(m)
 }
 
 #[cfg(test)]
@@ -151,5 +159,11 @@ mod tests {
             (None, 20.0, "2 seeds")
         );
         assert_eq!(pts[1], rs[1]);
+        // a seed without an SE: no mean, both seeds drawn as they are
+        let mut c = seed(2.0, 2, 1.4, 0.0, -0.04);
+        c.lift_se = f64::NAN;
+        let (pts, _) = merge_seeds(&[seed(2.0, 1, 1.0, 0.1, -0.02), c]);
+        assert_eq!(pts.len(), 2);
+        assert_eq!((pts[0].lift, pts[1].seed), (1.0, 2));
     }
 }

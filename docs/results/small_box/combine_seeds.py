@@ -57,9 +57,10 @@ def gamma_q(a, x):
 
 
 def combine(vals):
-    """(mean, se, chi2, dof, p) of (value, se) pairs; None where a pair lacks an SE."""
-    vs = [(v, e) for v, e in vals if v is not None and e not in (None, 0.0)]
-    if not vs:
+    """(mean, se, chi2, dof, p) of (value, se) pairs; None when a seed lacks the value or a
+    positive SE (no honest weighted mean over the listed seeds exists; as sweep_seeds.csv)."""
+    vs = list(vals)
+    if not vs or any(v is None or e is None or not e > 0 for v, e in vs):
         return None
     w = [1 / e ** 2 for _, e in vs]
     m = sum(wi * v for wi, (v, _) in zip(w, vs)) / sum(w)

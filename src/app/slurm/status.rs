@@ -57,7 +57,9 @@ pub fn status(
     plan.all()
         .map(|t: &Task| {
             let id = t.id();
-            let (state, note) = if is_done(t) {
+            let (state, note) = if let Err(e) = crate::app::sweep::same_scene(&t.dir, &t.scene) {
+                (State::Failed, e)
+            } else if is_done(t) {
                 (State::Done, String::new())
             } else if let Some(q) = queued.get(&id) {
                 let s = match q.state {

@@ -96,6 +96,11 @@ pub fn submit(plan: &Plan, opts: &SubmitOptions) -> Result<Submitted, String> {
         );
     }
     let mut ledger = ledger_for(plan, &opts.sweep)?;
+    // a folder holding another scene's finished run stops the submission here (its batch
+    // task would only fail on it; crate::app::sweep::same_scene)
+    for t in plan.all() {
+        crate::app::sweep::same_scene(&t.dir, &t.scene)?;
+    }
     // the queue first, then the markers: a job that ends in between is seen as done
     let queue = if opts.dry_run && super::which("squeue").is_none() {
         vec![]

@@ -37,6 +37,29 @@ pub fn collect(
                 continue;
             }
         }
+        // its reference run too: a case is evaluated only against its own finished reference
+        match finished(refdir, &plan.refs[t.group].scene) {
+            Ok(true) => {}
+            Ok(false) => {
+                missing.push(format!(
+                    "{} {} (its reference {} not finished)",
+                    t.id(),
+                    t.dir.display(),
+                    refdir.display()
+                ));
+                continue;
+            }
+            Err(e) => {
+                missing.push(format!(
+                    "{} {} (its reference {} unreadable, or another scene's run)",
+                    t.id(),
+                    t.dir.display(),
+                    refdir.display()
+                ));
+                failures.push(format!("collecting {}: {e}", c.tag()));
+                continue;
+            }
+        }
         match evaluate(&t.dir, Some(refdir), sigma) {
             Ok(r) => {
                 let _ = write_atomic(

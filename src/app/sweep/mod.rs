@@ -32,7 +32,7 @@ mod table;
 pub use cases::{Case, case_scene, cases, dev_scene, ref_scene};
 pub use collect::collect;
 pub use file::{Sweep, load_inputs, load_sweep, load_sweep_with};
-pub use plan::{Kind, PLAN_RATE, Plan, Task, finished};
+pub use plan::{Kind, PLAN_RATE, Plan, Task, finished, same_scene};
 pub use table::{COLUMNS, SEED_COLUMNS, seed_table, write_table};
 
 use crate::lift::experiment::LiftResult;

@@ -28,6 +28,7 @@ fn hash_of(scene: &Scene) -> String {
 /// channel); running over it would destroy finished work. The hash blanks the duration
 /// ([`crate::sim::checkpoint::scene_hash`]), so a run extended in time is the same scene.
 pub fn finished(dir: &Path, scene: &Scene) -> Result<bool, String> {
+    same_scene(dir, scene)?;
     let path = dir.join("summary.json");
     let Some(v) = crate::output::reader::read_json_if_present::<serde_json::Value>(&path)? else {
         return Ok(false);
@@ -42,14 +43,16 @@ pub fn finished(dir: &Path, scene: &Scene) -> Result<bool, String> {
     // a run its adaptive stop ended before the cap is complete too
     let stopped = scene.time.until_se.is_some()
         && v[crate::app::run::UNTIL_SE_STOP]["step"].as_u64() == Some(done);
-    if !(done == steps || stopped) {
-        return Ok(false);
-    }
+    Ok(done == steps || stopped)
+}
+
+/// An error when the folder's done marker records another scene than `scene` (checked
+/// before the steps: a different duration or stop must not turn another scene's finished
+/// run into an unfinished run of this one, which the task would then run over).
+pub fn same_scene(dir: &Path, scene: &Scene) -> Result<(), String> {
     let want = crate::sim::checkpoint::scene_hash(scene);
-    if let Some((found, from)) = recorded_hash(dir)
-        && found != want
-    {
-        return Err(format!(
+    match recorded_hash(dir) {
+        Some((found, from)) if found != want => Err(format!(
             "{} holds a finished run of a different scene (the scene hash in its {from} is \
              {}…, this task's is {}…): the sweep file, an override or the granlift version \
              changed what this run computes. It is not reused and not overwritten: give the \
@@ -57,9 +60,9 @@ pub fn finished(dir: &Path, scene: &Scene) -> Result<bool, String> {
             dir.display(),
             &found[..found.len().min(16)],
             &want[..16]
-        ));
+        )),
+        _ => Ok(()),
     }
-    Ok(true)
 }
 
 /// The scene hash a run folder's done marker records (`sweep_task` writes it from the very
@@ -362,8 +365,11 @@ mod tests {
                 && e.contains(&d.display().to_string()),
             "{e}"
         );
-        // an unfinished run is not finished, whatever it records
+        // checked before the steps: another scene's run of a different length is an error
+        // too, not an unfinished run of this scene to be run over
         std::fs::write(d.join("summary.json"), "{\"steps\": 5}").unwrap();
+        assert!(finished(&d, &s).unwrap_err().contains("different scene"));
+        std::fs::write(d.join("done.json"), marker(&hash(&s))).unwrap();
         assert_eq!(finished(&d, &s), Ok(false));
         let _ = std::fs::remove_dir_all(&d);
     }
