@@ -20,8 +20,8 @@ const VALUES: &[&str] = &["NaN", "inf", "-inf", "0", "-1", "1e308"];
 
 /// Fields where 0 is physically allowed: an inclination or a coordinate of 0, no damping,
 /// no tangential spring or friction, no initial speed, no gap, no jitter, a plate at y = 0,
-/// a tether of stiffness 0 (a free intruder), a window starting at t = 0, no settling, no
-/// equilibration, seed 0, no gravity.
+/// a tether of stiffness 0 (a free intruder), a lane spring of 0 (free in z), a window
+/// starting at t = 0, no settling, no equilibration, seed 0, no gravity.
 const ZERO_OK: &[&str] = &[
     "theta_deg",
     "gamma_n",
@@ -38,6 +38,8 @@ const ZERO_OK: &[&str] = &[
     "velocity",
     "omega",
     "k_s",
+    "lane_k_z",
+    "k_z",
     "start",
     "duration",
     "equilibrate",
