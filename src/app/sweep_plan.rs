@@ -20,8 +20,9 @@ pub fn task_particle_steps(plan: &Plan, t: &Task) -> f64 {
 
 /// Fraction of a task that is done: 1 when finished, the summary's steps over the task's
 /// steps when a run was interrupted, 0 when nothing ran.
-fn done_fraction(plan: &Plan, t: &Task) -> f64 {
-    match finished(&t.dir, &t.scene) {
+/// `fin`: [`finished`] of the task.
+fn done_fraction(plan: &Plan, t: &Task, fin: &Result<bool, String>) -> f64 {
+    match fin {
         Ok(true) => return 1.0,
         // another scene's run, or a malformed summary: nothing of this task is done
         Err(_) => return 0.0,
@@ -58,10 +59,11 @@ pub fn plan_text(plan: &Plan) -> String {
     ] {
         for t in tasks.iter() {
             let ps = task_particle_steps(plan, t);
-            let f = done_fraction(plan, t);
+            let fin = finished(&t.dir, &t.scene);
+            let f = done_fraction(plan, t, &fin);
             all += ps;
             left += ps * (1.0 - f);
-            let state = if let Err(e) = finished(&t.dir, &t.scene) {
+            let state = if let Err(e) = &fin {
                 format!("cannot run here: {e}")
             } else if f >= 1.0 {
                 "done".to_string()

@@ -21,44 +21,31 @@ pub fn collect(
     let mut missing = vec![];
     for (c, t) in plan.cases.iter().zip(&plan.runs) {
         let refdir = &plan.refs[t.group].dir;
-        match finished(&t.dir, &t.scene) {
-            Ok(true) => {}
-            Ok(false) => {
-                missing.push(format!("{} {} (not finished)", t.id(), t.dir.display()));
-                continue;
-            }
-            Err(e) => {
-                missing.push(format!(
-                    "{} {} (unreadable summary, or another scene's run)",
-                    t.id(),
-                    t.dir.display()
-                ));
+        // the case and its reference run, each finished and of its own scene
+        let checks = [
+            (&t.dir, &t.scene, String::new()),
+            (
+                refdir,
+                &plan.refs[t.group].scene,
+                format!("its reference {}: ", refdir.display()),
+            ),
+        ];
+        let blocked = checks
+            .iter()
+            .find_map(|(dir, scene, what)| match finished(dir, scene) {
+                Ok(true) => None,
+                Ok(false) => Some((format!("{what}not finished"), None)),
+                Err(e) => Some((
+                    format!("{what}unreadable summary, or another scene's run"),
+                    Some(e),
+                )),
+            });
+        if let Some((why, err)) = blocked {
+            missing.push(format!("{} {} ({why})", t.id(), t.dir.display()));
+            if let Some(e) = err {
                 failures.push(format!("collecting {}: {e}", c.tag()));
-                continue;
             }
-        }
-        // its reference run too: a case is evaluated only against its own finished reference
-        match finished(refdir, &plan.refs[t.group].scene) {
-            Ok(true) => {}
-            Ok(false) => {
-                missing.push(format!(
-                    "{} {} (its reference {} not finished)",
-                    t.id(),
-                    t.dir.display(),
-                    refdir.display()
-                ));
-                continue;
-            }
-            Err(e) => {
-                missing.push(format!(
-                    "{} {} (its reference {} unreadable, or another scene's run)",
-                    t.id(),
-                    t.dir.display(),
-                    refdir.display()
-                ));
-                failures.push(format!("collecting {}: {e}", c.tag()));
-                continue;
-            }
+            continue;
         }
         match evaluate(&t.dir, Some(refdir), sigma) {
             Ok(r) => {
